@@ -1,0 +1,18 @@
+# The core library: standard C++17 only. One small static target per stage.
+add_library(undergrowth_core STATIC
+  core/config.cpp
+)
+target_include_directories(undergrowth_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/cpp>)
+target_compile_options(undergrowth_core PRIVATE -Wall -Wextra -Wpedantic)
+
+add_library(undergrowth_scan STATIC
+  scan/column.cpp
+  scan/ground.cpp
+  scan/scan_result.cpp
+  scan/scan_analyzer.cpp
+)
+target_link_libraries(undergrowth_scan PUBLIC undergrowth_core)
+target_compile_options(undergrowth_scan PRIVATE -Wall -Wextra -Wpedantic)
+
+add_library(undergrowth::core ALIAS undergrowth_core)
+add_library(undergrowth::scan ALIAS undergrowth_scan)

@@ -1,0 +1,77 @@
+#include "undergrowth/core/config.hpp"
+
+#include <sstream>
+#include <type_traits>
+
+namespace undergrowth {
+namespace {
+
+std::string Describe(const FieldInfo& f) {
+    std::ostringstream os;
+    const bool has_lo = std::isfinite(f.lo);
+    const bool has_hi = std::isfinite(f.hi);
+    if (has_lo && has_hi) {
+        os << "must be in " << (f.lo_open ? "(" : "[") << f.lo << ", " << f.hi
+           << (f.hi_open ? ")" : "]");
+    } else if (has_lo) {
+        os << "must be " << (f.lo_open ? "> " : ">= ") << f.lo;
+    } else if (has_hi) {
+        os << "must be " << (f.hi_open ? "< " : "<= ") << f.hi;
+    } else {
+        os << "must be finite";
+    }
+    return os.str();
+}
+
+bool InBounds(double v, const FieldInfo& f) {
+    if (!std::isfinite(v)) return false;
+    if (f.lo_open ? !(v > f.lo) : !(v >= f.lo)) return false;
+    if (f.hi_open ? !(v < f.hi) : !(v <= f.hi)) return false;
+    return true;
+}
+
+// Appends "section.key: <rule>, got <value>" for every field outside its bounds.
+struct BoundsChecker {
+    const char* section;
+    std::vector<std::string>* errors;
+
+    template <class T>
+    void operator()(const T& value, const FieldInfo& f) const {
+        if constexpr (std::is_same_v<T, bool>) {
+            return;  // a bool is always valid
+        } else {
+            const double v = static_cast<double>(value);
+            if (InBounds(v, f)) return;
+            std::ostringstream os;
+            os << section << "." << f.key << ": " << Describe(f) << ", got " << v;
+            errors->push_back(os.str());
+        }
+    }
+};
+
+void CheckRelations(const Config& c, std::vector<std::string>* errors) {
+    auto require = [errors](bool ok, const std::string& message) {
+        if (!ok) errors->push_back(message);
+    };
+    require(c.scan.ground_band < c.vehicle.ground_clearance,
+            "scan.ground_band: must be smaller than vehicle.ground_clearance, or NEAR_GROUND "
+            "would be empty");
+    require(c.vehicle.ground_clearance < c.vehicle.height,
+            "vehicle.ground_clearance: must be smaller than vehicle.height");
+    require(c.scan.min_range < c.scan.max_range,
+            "scan.min_range: must be smaller than scan.max_range");
+}
+
+}  // namespace
+
+std::vector<std::string> Validate(const Config& config) {
+    std::vector<std::string> errors;
+    Config::Sections(config, [&errors](const char* name, const auto& section) {
+        using Section = std::decay_t<decltype(section)>;
+        Section::Fields(section, BoundsChecker{name, &errors});
+    });
+    if (errors.empty()) CheckRelations(config, &errors);
+    return errors;
+}
+
+}  // namespace undergrowth

@@ -1,0 +1,185 @@
+// Every parameter of undergrowth, with the RAVON defaults (paper Sec. III-V, DESIGN.md).
+//
+// This header is the single source of truth. Each section is a plain struct with in-class
+// defaults; its static `Fields` function lists every member once, with its key, unit, bounds and
+// meaning. The Python `undergrowth.Config`, YAML files, `undergrowth dump-config` and the
+// validation below are all generated from that list, so no default is written twice.
+// Angles are stored in degrees (people type them) and read in radians through getters.
+#pragma once
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace undergrowth {
+
+/// Description of one configuration field: key, unit and the closed or open interval it must
+/// lie in. Produced by the helper constructors below, consumed by validation and the bindings.
+struct FieldInfo {
+    const char* key = "";
+    const char* unit = "";  ///< "m", "deg", "m/s", "" for counts and switches.
+    const char* doc = "";
+    double lo = -std::numeric_limits<double>::infinity();
+    double hi = std::numeric_limits<double>::infinity();
+    bool lo_open = false;  ///< true: value must be > lo; false: value must be >= lo.
+    bool hi_open = false;  ///< true: value must be < hi; false: value must be <= hi.
+};
+
+/// Any finite value.
+inline FieldInfo Finite(const char* key, const char* unit, const char* doc) {
+    return FieldInfo{key, unit, doc};
+}
+/// An on/off switch (bool field).
+inline FieldInfo Switch(const char* key, const char* doc) { return FieldInfo{key, "", doc}; }
+/// A value > 0.
+inline FieldInfo Positive(const char* key, const char* unit, const char* doc) {
+    FieldInfo f{key, unit, doc};
+    f.lo = 0.0;
+    f.lo_open = true;
+    return f;
+}
+/// A value >= 0.
+inline FieldInfo NonNegative(const char* key, const char* unit, const char* doc) {
+    FieldInfo f{key, unit, doc};
+    f.lo = 0.0;
+    return f;
+}
+/// A value in [lo, hi], or (lo, hi) when open.
+inline FieldInfo Between(const char* key, const char* unit, const char* doc, double lo,
+                         double hi, bool open = false) {
+    FieldInfo f{key, unit, doc, lo, hi, open, open};
+    return f;
+}
+
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+
+/// The robot: size, wheels and driving limits (paper Sec. III). Vehicle frame: origin on the
+/// ground midway between the front wheels' contact points, x forward, y left, z up.
+struct VehicleParams {
+    double length = 2.4;            ///< [m] footprint length (RAVON: a city car).
+    double width = 1.4;             ///< [m] footprint width.
+    double height = 2.0;            ///< [m] height including sensors; above it is SKY.
+    double front_x = 0.4;           ///< [m] x of the footprint's front edge (the bumper).
+    double wheel_diameter = 0.8;    ///< [m] wheel diameter; half of it bounds negative gaps.
+    double ground_clearance = 0.3;  ///< [m] underbody clearance; NEAR_GROUND ends here.
+    double max_step = 0.3;          ///< [m] highest vertical step the wheels climb.
+    double climb_limit_deg = 45.0;  ///< [deg] steepest slope the robot ascends.
+    double descent_limit_deg = 45.0;  ///< [deg] steepest slope the robot descends.
+    double max_speed = 2.0;         ///< [m/s] top speed.
+    double creep_speed = 0.05;      ///< [m/s] tactile creep speed.
+
+    double ClimbLimit() const { return climb_limit_deg * kDegToRad; }      ///< [rad]
+    double DescentLimit() const { return descent_limit_deg * kDegToRad; }  ///< [rad]
+    double RearX() const { return front_x - length; }                     ///< [m]
+    double HalfWidth() const { return 0.5 * width; }                      ///< [m]
+
+    template <class Self, class F>
+    static void Fields(Self& p, F&& f) {
+        f(p.length, Positive("length", "m", "footprint length (paper Sec. III: a city car)"));
+        f(p.width, Positive("width", "m", "footprint width"));
+        f(p.height, Positive("height", "m",
+                             "height including sensors; structures above it are SKY"));
+        f(p.front_x, Finite("front_x", "m",
+                            "x of the footprint's front edge (bumper) in the vehicle frame"));
+        f(p.wheel_diameter, Positive("wheel_diameter", "m",
+                                     "wheel diameter; a gap longer than half of it is a hole"));
+        f(p.ground_clearance, Positive("ground_clearance", "m",
+                                       "underbody clearance; NEAR_GROUND ends at this height"));
+        f(p.max_step, Positive("max_step", "m", "highest vertical step the wheels can climb"));
+        f(p.climb_limit_deg,
+          Between("climb_limit_deg", "deg", "steepest slope the robot ascends", 0.0, 90.0, true));
+        f(p.descent_limit_deg, Between("descent_limit_deg", "deg",
+                                       "steepest slope the robot descends", 0.0, 90.0, true));
+        f(p.max_speed, Positive("max_speed", "m/s", "top speed"));
+        f(p.creep_speed, Positive("creep_speed", "m/s", "creep speed for tactile tests"));
+    }
+};
+
+/// Where the scanner (or the pan unit of a panned scanner) sits on the vehicle: the rigid
+/// transform vehicle_T_sensor as translation and roll-pitch-yaw (applied yaw, then pitch, then
+/// roll, i.e. R = Rz(yaw) Ry(pitch) Rx(roll)). RAVON: LMS291 at the front, 1.4 m high.
+struct MountParams {
+    double x = 0.5;           ///< [m]
+    double y = 0.0;           ///< [m]
+    double z = 1.4;           ///< [m] height over the wheel contact plane.
+    double roll_deg = 0.0;    ///< [deg]
+    double pitch_deg = 0.0;   ///< [deg]
+    double yaw_deg = 0.0;     ///< [deg]
+
+    template <class Self, class F>
+    static void Fields(Self& p, F&& f) {
+        f(p.x, Finite("x", "m", "sensor origin x in the vehicle frame"));
+        f(p.y, Finite("y", "m", "sensor origin y in the vehicle frame"));
+        f(p.z, Positive("z", "m", "sensor origin height over the wheel contact plane"));
+        f(p.roll_deg, Between("roll_deg", "deg", "sensor roll about x", -180.0, 180.0));
+        f(p.pitch_deg, Between("pitch_deg", "deg", "sensor pitch about y", -90.0, 90.0));
+        f(p.yaw_deg, Between("yaw_deg", "deg", "sensor yaw about z", -180.0, 180.0));
+    }
+};
+
+/// Analysis of one vertical section (paper Sec. V-A).
+struct ScanParams {
+    double max_range = 20.0;       ///< [m] horizontal distance cut-off (paper Sec. V: ~20 m).
+    double min_range = 0.0;        ///< [m] returns closer to the sensor are discarded.
+    double d_min = 0.2;            ///< [m] search distance of Eq. 1 (one 0.2 m map field).
+    double lookahead = 1.0;        ///< [m] reach of the undercut test of representatives.
+    double ground_band = 0.1;      ///< [m] |height over surface| up to which a point is GROUND.
+    double sky_margin = 0.0;       ///< [m] extra margin over vehicle.height before SKY.
+    double extrapolation = 1.0;    ///< [m] how far past the last representative points are judged.
+    double azimuth_bin_deg = 0.5;  ///< [deg] column width when a cloud is binned by azimuth.
+    bool ignore_footprint = true;  ///< points over the vehicle footprint are self hits: UNKNOWN.
+
+    template <class Self, class F>
+    static void Fields(Self& p, F&& f) {
+        f(p.max_range, Positive("max_range", "m",
+                                "horizontal range cut-off; sample density is too low beyond "
+                                "(paper Sec. V: about 20 m)"));
+        f(p.min_range, NonNegative("min_range", "m", "returns closer to the sensor are dropped"));
+        f(p.d_min, Positive("d_min", "m",
+                            "search distance of Eq. 1 for the next ground representative"));
+        f(p.lookahead, NonNegative("lookahead", "m",
+                                   "a representative is dropped when a return this far ahead "
+                                   "lies lower than the climb limit allows (it was vegetation)"));
+        f(p.ground_band, Positive("ground_band", "m",
+                                  "points within this height of the surface are GROUND"));
+        f(p.sky_margin, NonNegative("sky_margin", "m",
+                                    "margin over vehicle.height before a point is SKY"));
+        f(p.extrapolation, NonNegative("extrapolation", "m",
+                                       "points up to this far beyond the last ground "
+                                       "representative are judged against the last segment; "
+                                       "farther ones are UNKNOWN"));
+        f(p.azimuth_bin_deg, Between("azimuth_bin_deg", "deg",
+                                     "column width when an unorganised cloud is binned by "
+                                     "azimuth around the sensor",
+                                     0.0, 90.0, true));
+        f(p.ignore_footprint,
+          Switch("ignore_footprint", "points above the vehicle footprint are self hits (UNKNOWN)"));
+    }
+};
+
+/// The whole configuration. Sections are visited in a fixed order by `Sections`.
+struct Config {
+    VehicleParams vehicle;
+    MountParams mount;
+    ScanParams scan;
+
+    template <class Self, class F>
+    static void Sections(Self& c, F&& f) {
+        f("vehicle", c.vehicle);
+        f("mount", c.mount);
+        f("scan", c.scan);
+    }
+
+    /// [m] upper limit of NEAR_GROUND: the ground clearance.
+    double NearGroundMax() const { return vehicle.ground_clearance; }
+    /// [m] lower limit of SKY: vehicle height plus margin.
+    double SkyMin() const { return vehicle.height + scan.sky_margin; }
+};
+
+/// Checks every field against its bounds and the relations between fields. Returns one message
+/// per problem, each starting with the dotted key ("vehicle.height: must be > 0, got -1").
+/// An empty vector means the configuration is valid.
+std::vector<std::string> Validate(const Config& config);
+
+}  // namespace undergrowth

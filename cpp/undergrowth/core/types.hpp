@@ -1,0 +1,46 @@
+// Enumerations and small value types shared by every stage of undergrowth.
+//
+// The numeric values of PointClass and Obstacle are part of the public contract (DESIGN.md):
+// label files, evaluation and users rely on them. Never renumber; only append.
+#pragma once
+
+#include <cstdint>
+
+namespace undergrowth {
+
+/// Class of a point relative to the load-bearing surface (paper Sec. V-A, Fig. 3).
+enum class PointClass : std::uint8_t {
+    kUnknown = 0,        ///< Not judged: non-finite, out of range, self hit, or no surface nearby.
+    kGround = 1,         ///< Within the ground band of the load-bearing surface.
+    kBeneathGround = 2,  ///< Below the surface by more than the band: candidate negative obstacle.
+    kNearGround = 3,     ///< Above the band, up to the ground clearance: traversable slowly.
+    kFarGround = 4,      ///< Above the clearance, up to the vehicle height: may be insurmountable.
+    kSky = 5,            ///< Above the vehicle height: the robot passes beneath.
+};
+
+/// Obstacle verdict of a point (paper Sec. V-B to V-D).
+enum class Obstacle : std::uint8_t {
+    kNone = 0,              ///< No obstacle (ground, sky, or unknown).
+    kVegetation = 1,        ///< Flexible vegetation: drivable at reduced speed.
+    kTactile = 2,           ///< Solid with ground contact only: the bumper may test it.
+    kInsurmountable = 3,    ///< Contact with ground and sky, e.g. a tree trunk. Critical.
+    kOverhanging = 4,       ///< No ground contact, below robot height. Critical (sensor phalanx).
+    kHarmlessOverhang = 5,  ///< Entirely above the robot.
+    kNegative = 6,          ///< Ditch, hole or drop. Critical.
+    kStep = 7,              ///< Positive step beyond the climbing capability. Critical.
+};
+
+/// True for the obstacle types that must be evaded in any case (DESIGN.md `critical`).
+constexpr bool IsCritical(Obstacle o) {
+    return o == Obstacle::kInsurmountable || o == Obstacle::kOverhanging ||
+           o == Obstacle::kNegative || o == Obstacle::kStep;
+}
+
+/// A point in the in-plane coordinates of one column: s [m] signed horizontal distance from the
+/// sensor's foot along the column direction, z [m] height in the gravity-aligned vehicle frame.
+struct PlanePoint {
+    float s = 0.0F;
+    float z = 0.0F;
+};
+
+}  // namespace undergrowth

@@ -1,0 +1,153 @@
+#include "undergrowth/scan/ground.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace undergrowth::scan {
+namespace {
+
+// Tracks the least-slope and the lowest candidate of C_i. Candidates arrive in ascending s, so
+// `<=` keeps the farther of equal ones, which x_max of Eq. 2 would pick anyway.
+struct CandidateTracker {
+    double gs;
+    double gz;
+    std::int32_t least_slope = -1;
+    std::int32_t lowest = -1;
+    double best_slope = std::numeric_limits<double>::infinity();
+    double best_z = std::numeric_limits<double>::infinity();
+
+    void Offer(const PlanePoint& p, std::int32_t index) {
+        const double slope = (p.z - gz) / (p.s - gs);
+        if (slope <= best_slope) {
+            best_slope = slope;
+            least_slope = index;
+        }
+        if (p.z <= best_z) {
+            best_z = p.z;
+            lowest = index;
+        }
+    }
+    bool Empty() const { return lowest < 0; }
+};
+
+// The nearest point q of M_i (in_cone) within lookahead ahead of candidate c that lies lower
+// than c by more than the climb limit allows over their distance; -1 if there is none.
+template <class InCone>
+std::int32_t Undercut(const PlanePoint* points, std::int32_t count, std::int32_t c,
+                      const InCone& in_cone, const RepresentativeSearch& search) {
+    const PlanePoint& pc = points[c];
+    const double end = pc.s + search.lookahead;
+    for (std::int32_t k = c + 1; k < count && points[k].s <= end; ++k) {
+        const double ds = points[k].s - pc.s;
+        if (ds > 0.0 && pc.z - points[k].z > search.tan_climb * ds && in_cone(points[k])) {
+            return k;
+        }
+    }
+    return -1;
+}
+
+}  // namespace
+
+void ExtractRepresentatives(const PlanePoint* points, std::size_t n, PlanePoint gr0,
+                            const RepresentativeSearch& search, std::vector<std::int32_t>* reps) {
+    const auto count = static_cast<std::int32_t>(n);
+    double gs = gr0.s;
+    double gz = gr0.z;
+    // First point strictly beyond gr_0.
+    std::int32_t j = 0;
+    while (j < count && !(points[j].s > gs)) ++j;
+    while (j < count) {
+        auto in_cone = [&](const PlanePoint& p) {
+            const double ds = p.s - gs;
+            return ds > 0.0 && std::abs(p.z - gz) < search.tan_climb * ds;
+        };
+        CandidateTracker c{gs, gz};
+        std::int32_t k = j;
+        const double limit = gs + search.d_min;
+        for (; k < count && points[k].s <= limit; ++k) {
+            if (in_cone(points[k])) c.Offer(points[k], k);
+        }
+        if (c.Empty()) {
+            // No candidate within d_min: the search continues to the nearest point of M_i, and
+            // the window slides there: C_i = {p in M_i : p.s <= s_min(M_i) + d_min}. Eq. 1
+            // reads C_i = {s_min(M_i)} here; after a gap (a shadow, sparse beams) that nearest
+            // point is often a grass top while a penetrating ground return lies a few cm
+            // farther, so the sliding window lets the least-slope / lowest rule pick it.
+            while (k < count && !in_cone(points[k])) ++k;
+            if (k == count) break;  // M_i is empty: the surface ends here.
+            const double slid_limit = points[k].s + search.d_min;
+            for (; k < count && points[k].s <= slid_limit; ++k) {
+                if (in_cone(points[k])) c.Offer(points[k], k);
+            }
+        }
+        const std::int32_t a = c.least_slope;
+        const std::int32_t b = c.lowest;
+        std::int32_t next = points[a].s > points[b].s ? a : b;
+        // Beyond the paper: a candidate that a return shortly ahead undercuts by more than the
+        // descent limit cannot be load-bearing: the beam passed beneath or through it (a grass
+        // top, a twig). The surface goes to that penetrating return instead, if it lies in M_i.
+        for (std::int32_t q = Undercut(points, count, next, in_cone, search); q >= 0;
+             q = Undercut(points, count, next, in_cone, search)) {
+            next = q;
+        }
+        reps->push_back(next);
+        gs = points[next].s;
+        gz = points[next].z;
+        j = next + 1;
+        while (j < count && !(points[j].s > gs)) ++j;
+    }
+}
+
+PointClass ClassOfHeight(float d, const ClassBands& bands) {
+    if (d < -bands.ground_band) return PointClass::kBeneathGround;
+    if (d <= bands.ground_band) return PointClass::kGround;
+    if (d <= bands.near_max) return PointClass::kNearGround;
+    if (d <= bands.sky_min) return PointClass::kFarGround;
+    return PointClass::kSky;
+}
+
+void GroundProfile::Reset(PlanePoint gr0) {
+    nodes_.clear();
+    nodes_.push_back(gr0);
+}
+
+void GroundProfile::Append(PlanePoint node) { nodes_.push_back(node); }
+
+float GroundProfile::HeightAt(float s, float extrapolation) const {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    if (nodes_.empty() || !std::isfinite(s)) return nan;
+    const PlanePoint& first = nodes_.front();
+    const PlanePoint& last = nodes_.back();
+    if (s < first.s) return first.s - s <= extrapolation ? first.z : nan;
+    if (s > last.s) {
+        if (s - last.s > extrapolation) return nan;
+        if (nodes_.size() < 2) return last.z;
+        const PlanePoint& prev = nodes_[nodes_.size() - 2];
+        return last.z + (last.z - prev.z) / (last.s - prev.s) * (s - last.s);
+    }
+    // First node with node.s >= s; the segment is [it - 1, it].
+    auto it = std::lower_bound(nodes_.begin(), nodes_.end(), s,
+                               [](const PlanePoint& p, float v) { return p.s < v; });
+    if (it->s == s || it == nodes_.begin()) return it->z;
+    const PlanePoint& b = *it;
+    const PlanePoint& a = *(it - 1);
+    return a.z + (b.z - a.z) * ((s - a.s) / (b.s - a.s));
+}
+
+void ClassifyColumn(const PlanePoint* points, std::size_t n, const GroundProfile& profile,
+                    const ClassBands& bands, float* ground_distance, PointClass* label) {
+    for (std::size_t i = 0; i < n; ++i) {
+        const float zg = profile.HeightAt(points[i].s, bands.extrapolation);
+        if (std::isnan(zg)) {
+            ground_distance[i] = std::numeric_limits<float>::quiet_NaN();
+            label[i] = PointClass::kUnknown;
+            continue;
+        }
+        const float d = points[i].z - zg;
+        ground_distance[i] = d;
+        label[i] = ClassOfHeight(d, bands);
+    }
+}
+
+}  // namespace undergrowth::scan

@@ -1,0 +1,70 @@
+// Load-bearing surface of one column (paper Sec. V-A, Equation set 1-2, Fig. 2-3).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "undergrowth/core/types.hpp"
+
+namespace undergrowth::scan {
+
+/// Parameters of the representative search (Eq. 1).
+struct RepresentativeSearch {
+    double d_min = 0.2;      ///< [m] search distance.
+    double tan_climb = 1.0;  ///< tan(alpha_max): the climbing limit as rise over run.
+    double lookahead = 1.0;  ///< [m] reach of the undercut test (see ExtractRepresentatives).
+};
+
+/// Ground representatives gr_1..gr_K by Equation set 1-2, starting from gr_0.
+///
+/// `points` must be sorted ascending by s. Appends to `reps` the indices into `points` of the
+/// representatives, in order of strictly increasing s. With gr_i the current representative:
+///   M_i = {p : p.s > gr_i.s and |atan((p.z - gr_i.z) / (p.s - gr_i.s))| < alpha_max}
+///   C_i = {p in M_i : p.s <= gr_i.s + d_min}, or, when that is empty,
+///         {p in M_i : p.s <= s_min(M_i) + d_min} (the window slides to the nearest point of
+///         M_i; Eq. 1 takes that point alone, which rides on grass tops after a shadow)
+///   gr_{i+1} = whichever of the least-slope and the lowest point of C_i lies farther in s.
+/// (The paper prints tan where atan is meant; comparing rise over run is equivalent.)
+/// Beyond the paper, a chosen gr_{i+1} is replaced by a point q of M_i up to `lookahead` ahead
+/// of it when q lies lower than gr_{i+1} by more than alpha_max allows over their distance:
+/// that return passed beneath or through gr_{i+1}, which is therefore vegetation, not ground.
+/// Cost: the window of each representative is scanned once, and a forward search past an empty
+/// window never revisits the points it skips, so the search is linear in the number of points
+/// times the (small) number of points per d_min window.
+void ExtractRepresentatives(const PlanePoint* points, std::size_t n, PlanePoint gr0,
+                            const RepresentativeSearch& search, std::vector<std::int32_t>* reps);
+
+/// Thresholds of the five classes (Fig. 3), as heights over the load-bearing surface.
+struct ClassBands {
+    float ground_band = 0.1F;    ///< [m] |d| <= band: GROUND; d < -band: BENEATH_GROUND.
+    float near_max = 0.3F;       ///< [m] band < d <= near_max: NEAR_GROUND.
+    float sky_min = 2.0F;        ///< [m] near_max < d <= sky_min: FAR_GROUND; above: SKY.
+    float extrapolation = 1.0F;  ///< [m] validity of the surface beyond its end nodes.
+};
+
+/// Class of a point at height `d` [m] over the surface (d finite).
+PointClass ClassOfHeight(float d, const ClassBands& bands);
+
+/// The surface as a polyline through gr_0 and the representatives, strictly increasing in s.
+/// Before the first node the surface is level with gr_0 (the wheels' contact plane); past the
+/// last node it continues the last segment. Both extensions hold for `extrapolation` metres.
+class GroundProfile {
+public:
+    void Reset(PlanePoint gr0);
+    void Append(PlanePoint node);
+    const std::vector<PlanePoint>& Nodes() const { return nodes_; }
+
+    /// Height of the surface [m] at s [m]; NaN where the surface is not known.
+    float HeightAt(float s, float extrapolation) const;
+
+private:
+    std::vector<PlanePoint> nodes_;
+};
+
+/// Labels sorted `points` against `profile`: writes the height over the surface (NaN where
+/// unknown) and the class (UNKNOWN where the height is unknown).
+void ClassifyColumn(const PlanePoint* points, std::size_t n, const GroundProfile& profile,
+                    const ClassBands& bands, float* ground_distance, PointClass* label);
+
+}  // namespace undergrowth::scan

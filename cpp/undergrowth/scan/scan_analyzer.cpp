@@ -1,0 +1,222 @@
+#include "undergrowth/scan/scan_analyzer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace undergrowth::scan {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+void RequireValid(const Config& config) {
+    const std::vector<std::string> errors = Validate(config);
+    if (!errors.empty()) throw std::invalid_argument("invalid configuration: " + errors.front());
+}
+
+void RequireFinite(const Vec3& v, const char* name) {
+    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
+        std::ostringstream os;
+        os << name << ": must be finite, got (" << v.x << ", " << v.y << ", " << v.z << ")";
+        throw std::invalid_argument(os.str());
+    }
+}
+
+ClassBands MakeBands(const Config& c) {
+    ClassBands b;
+    b.ground_band = static_cast<float>(c.scan.ground_band);
+    b.near_max = static_cast<float>(c.NearGroundMax());
+    b.sky_min = static_cast<float>(c.SkyMin());
+    b.extrapolation = static_cast<float>(c.scan.extrapolation);
+    return b;
+}
+
+}  // namespace
+
+ScanAnalyzer::ScanAnalyzer(const Config& config) : config_(config) {
+    RequireValid(config_);
+    bands_ = MakeBands(config_);
+    search_.d_min = config_.scan.d_min;
+    search_.tan_climb = std::tan(config_.vehicle.ClimbLimit());
+    search_.lookahead = config_.scan.lookahead;
+    azimuth_bins_ = std::max<std::int32_t>(
+        1, static_cast<std::int32_t>(std::lround(360.0 / config_.scan.azimuth_bin_deg)));
+}
+
+ScanResult ScanAnalyzer::AnalyzeScan(const PointsView& points, const Vec3& sensor) {
+    ScanResult out;
+    AnalyzeScan(points, sensor, &out);
+    return out;
+}
+
+ScanResult ScanAnalyzer::AnalyzeCloud(const PointsView& points, const Vec3& sensor,
+                                      const ColumnsView* columns) {
+    ScanResult out;
+    AnalyzeCloud(points, sensor, columns, &out);
+    return out;
+}
+
+void ScanAnalyzer::AnalyzeScan(const PointsView& points, const Vec3& sensor, ScanResult* out) {
+    RequireFinite(sensor, "sensor");
+    Gather(points, sensor, nullptr, /*single_column=*/true, out);
+    if (gathered_.empty()) return;
+    AnalyzeColumn(gathered_.data(), gathered_.data() + gathered_.size(), sensor,
+                  DirectionFrom::kPoints, out);
+}
+
+void ScanAnalyzer::AnalyzeCloud(const PointsView& points, const Vec3& sensor,
+                                const ColumnsView* columns, ScanResult* out) {
+    RequireFinite(sensor, "sensor");
+    if (columns != nullptr && columns->n != points.n) {
+        std::ostringstream os;
+        os << "column: expected one id per point (" << points.n << "), got " << columns->n;
+        throw std::invalid_argument(os.str());
+    }
+    Gather(points, sensor, columns, /*single_column=*/false, out);
+    GroupByKey();
+    const DirectionFrom how = columns != nullptr ? DirectionFrom::kPoints
+                                                 : DirectionFrom::kBinCentre;
+    for (std::size_t g = 0; g + 1 < group_begin_.size(); ++g) {
+        AnalyzeColumn(grouped_.data() + group_begin_[g], grouped_.data() + group_begin_[g + 1],
+                      sensor, how, out);
+    }
+}
+
+// Keeps the usable points, relative to the sensor foot, with their column key.
+void ScanAnalyzer::Gather(const PointsView& points, const Vec3& sensor,
+                          const ColumnsView* columns, bool single_column, ScanResult* out) {
+    const std::size_t n = points.n;
+    out->Reset(n);
+    gathered_.clear();
+    gathered_.reserve(n);
+    const double max_h2 = config_.scan.max_range * config_.scan.max_range;
+    const double min_r2 = config_.scan.min_range * config_.scan.min_range;
+    const double rear = config_.vehicle.RearX();
+    const double front = config_.vehicle.front_x;
+    const double half_width = config_.vehicle.HalfWidth();
+    const bool skip_footprint = config_.scan.ignore_footprint;
+    const double bin_scale = azimuth_bins_ / (2.0 * kPi);
+    for (std::size_t i = 0; i < n; ++i) {
+        const double x = points.At(i, 0);
+        const double y = points.At(i, 1);
+        const double z = points.At(i, 2);
+        if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) continue;
+        const double dx = x - sensor.x;
+        const double dy = y - sensor.y;
+        const double dz = z - sensor.z;
+        const double h2 = dx * dx + dy * dy;
+        if (h2 > max_h2 || h2 + dz * dz < min_r2) continue;
+        if (skip_footprint && x >= rear && x <= front && std::abs(y) <= half_width) continue;
+        std::int32_t key = 0;
+        if (columns != nullptr) {
+            key = columns->At(i);
+        } else if (!single_column) {
+            const double a = (std::atan2(dy, dx) + kPi) * bin_scale;
+            key = std::min(azimuth_bins_ - 1, std::max(0, static_cast<std::int32_t>(a)));
+        }
+        gathered_.push_back({static_cast<float>(dx), static_cast<float>(dy),
+                             static_cast<float>(z), static_cast<std::int32_t>(i), key});
+    }
+}
+
+// Groups gathered_ into grouped_ by ascending key (stable, so input order is kept inside a
+// group); group_begin_ holds the start of every non-empty group plus the end.
+void ScanAnalyzer::GroupByKey() {
+    group_begin_.clear();
+    grouped_.resize(gathered_.size());
+    if (gathered_.empty()) return;
+    std::int32_t lo = gathered_.front().key;
+    std::int32_t hi = lo;
+    for (const Gathered& g : gathered_) {
+        lo = std::min(lo, g.key);
+        hi = std::max(hi, g.key);
+    }
+    const auto range = static_cast<std::size_t>(static_cast<std::int64_t>(hi) - lo + 1);
+    if (range <= std::max<std::size_t>(4 * gathered_.size(), 1U << 16U)) {
+        std::vector<std::size_t> count(range + 1, 0);
+        for (const Gathered& g : gathered_) ++count[static_cast<std::size_t>(g.key - lo) + 1];
+        for (std::size_t k = 1; k <= range; ++k) count[k] += count[k - 1];
+        for (std::size_t k = 0; k < range; ++k) {
+            if (count[k + 1] > count[k]) group_begin_.push_back(count[k]);
+        }
+        for (const Gathered& g : gathered_) grouped_[count[static_cast<std::size_t>(g.key - lo)]++] = g;
+    } else {
+        grouped_ = gathered_;
+        std::stable_sort(grouped_.begin(), grouped_.end(),
+                         [](const Gathered& a, const Gathered& b) { return a.key < b.key; });
+        for (std::size_t k = 0; k < grouped_.size(); ++k) {
+            if (k == 0 || grouped_[k].key != grouped_[k - 1].key) group_begin_.push_back(k);
+        }
+    }
+    group_begin_.push_back(grouped_.size());
+}
+
+// Sec. V-A for one column: project, sort once by s, find the surface, classify.
+void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, const Vec3& sensor,
+                                 DirectionFrom how, ScanResult* out) {
+    const auto n = static_cast<std::size_t>(end - begin);
+    const std::int32_t key = begin->key;
+    // 1. The column's direction: the bin centre, or the points' principal direction.
+    double dir_x = 1.0;
+    double dir_y = 0.0;
+    if (how == DirectionFrom::kBinCentre) {
+        const double a = -kPi + (key + 0.5) * (2.0 * kPi / azimuth_bins_);
+        dir_x = std::cos(a);
+        dir_y = std::sin(a);
+    } else {
+        dx_.resize(n);
+        dy_.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            dx_[i] = begin[i].dx;
+            dy_[i] = begin[i].dy;
+        }
+        PrincipalDirection(dx_.data(), dy_.data(), n, &dir_x, &dir_y);
+    }
+    const ColumnFrame frame =
+        MakeColumnFrame(sensor.x, sensor.y, sensor.z, dir_x, dir_y, config_.vehicle);
+    // 2. In-plane coordinates, sorted ascending by s (ties by z, then input order).
+    sorted_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const float s = static_cast<float>(begin[i].dx * frame.dir_x + begin[i].dy * frame.dir_y);
+        sorted_[i] = {{s, begin[i].z}, begin[i].index};
+    }
+    std::sort(sorted_.begin(), sorted_.end(), [](const Sorted& a, const Sorted& b) {
+        if (a.p.s != b.p.s) return a.p.s < b.p.s;
+        if (a.p.z != b.p.z) return a.p.z < b.p.z;
+        return a.index < b.index;
+    });
+    plane_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) plane_[i] = sorted_[i].p;
+    // 3. Ground representatives (Eq. 1-2) from gr_0 beneath the front of the footprint.
+    const PlanePoint gr0{static_cast<float>(frame.gr0_s), 0.0F};
+    reps_.clear();
+    ExtractRepresentatives(plane_.data(), n, gr0, search_, &reps_);
+    profile_.Reset(gr0);
+    for (std::int32_t r : reps_) profile_.Append(plane_[r]);
+    // 4. The five classes by height over the surface (Fig. 3).
+    height_.resize(n);
+    class_.resize(n);
+    ClassifyColumn(plane_.data(), n, profile_, bands_, height_.data(), class_.data());
+    for (std::int32_t r : reps_) {
+        height_[r] = 0.0F;
+        class_[r] = PointClass::kGround;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto idx = static_cast<std::size_t>(sorted_[i].index);
+        out->label[idx] = static_cast<std::uint8_t>(class_[i]);
+        out->ground_distance[idx] = height_[i];
+        out->column[idx] = key;
+    }
+    out->ground.push_back(gr0);
+    out->ground_column.push_back(key);
+    out->ground_index.push_back(-1);
+    for (std::int32_t r : reps_) {
+        out->ground.push_back(plane_[r]);
+        out->ground_column.push_back(key);
+        out->ground_index.push_back(sorted_[r].index);
+    }
+}
+
+}  // namespace undergrowth::scan

@@ -1,0 +1,84 @@
+// The analysis of vertical sections (paper Sec. V): one scan, or every column of a cloud.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "undergrowth/core/config.hpp"
+#include "undergrowth/core/views.hpp"
+#include "undergrowth/scan/column.hpp"
+#include "undergrowth/scan/ground.hpp"
+#include "undergrowth/scan/scan_result.hpp"
+
+namespace undergrowth::scan {
+
+/// Analyses vertical sections of the terrain. Input points are in the gravity-aligned vehicle
+/// frame (DESIGN.md); NaN or infinite points, points beyond scan.max_range, nearer than
+/// scan.min_range or above the vehicle footprint come back UNKNOWN and are otherwise ignored.
+///
+/// An analyzer keeps scratch buffers between calls, so repeated calls do not allocate; it is
+/// therefore not safe to share one analyzer between threads (make one per thread).
+class ScanAnalyzer {
+public:
+    /// Throws std::invalid_argument naming the first invalid field.
+    explicit ScanAnalyzer(const Config& config);
+
+    const Config& config() const { return config_; }
+
+    /// One vertical scan: all points lie in one column whose direction is the principal
+    /// horizontal direction of the points around the sensor foot. `sensor` [m] is the scanner
+    /// origin. Throws std::invalid_argument if it is not finite.
+    void AnalyzeScan(const PointsView& points, const Vec3& sensor, ScanResult* out);
+
+    /// Many columns: `columns` gives each point's column id (organised clouds); nullptr bins
+    /// the points by azimuth around the sensor, scan.azimuth_bin_deg wide, with bin k centred
+    /// at azimuth -180 deg + (k + 0.5) * width. Throws std::invalid_argument if `sensor` is not
+    /// finite or `columns` has a different length than `points`.
+    void AnalyzeCloud(const PointsView& points, const Vec3& sensor, const ColumnsView* columns,
+                      ScanResult* out);
+
+    ScanResult AnalyzeScan(const PointsView& points, const Vec3& sensor);
+    ScanResult AnalyzeCloud(const PointsView& points, const Vec3& sensor,
+                            const ColumnsView* columns = nullptr);
+
+    /// Number of azimuth bins of an unorganised cloud.
+    std::int32_t AzimuthBins() const { return azimuth_bins_; }
+
+private:
+    struct Gathered {  // one usable point, relative to the sensor foot
+        float dx, dy, z;
+        std::int32_t index;
+        std::int32_t key;
+    };
+    struct Sorted {
+        PlanePoint p;
+        std::int32_t index;
+    };
+    enum class DirectionFrom { kPoints, kBinCentre };
+
+    void Gather(const PointsView& points, const Vec3& sensor, const ColumnsView* columns,
+                bool single_column, ScanResult* out);
+    void GroupByKey();
+    void AnalyzeColumn(const Gathered* begin, const Gathered* end, const Vec3& sensor,
+                       DirectionFrom how, ScanResult* out);
+
+    Config config_;
+    ClassBands bands_;
+    RepresentativeSearch search_;
+    std::int32_t azimuth_bins_ = 720;
+
+    // Scratch, reused between calls.
+    std::vector<Gathered> gathered_;
+    std::vector<Gathered> grouped_;
+    std::vector<std::size_t> group_begin_;
+    std::vector<Sorted> sorted_;
+    std::vector<PlanePoint> plane_;
+    std::vector<double> dx_;
+    std::vector<double> dy_;
+    std::vector<std::int32_t> reps_;
+    std::vector<float> height_;
+    std::vector<PointClass> class_;
+    GroundProfile profile_;
+};
+
+}  // namespace undergrowth::scan

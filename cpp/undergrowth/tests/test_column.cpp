@@ -1,0 +1,67 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "undergrowth/scan/column.hpp"
+
+namespace undergrowth::scan {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+TEST(Column, GroundReferenceOfRavonFrontScannerIsBehindTheSensorAtTheBumper) {
+    const VehicleParams v;
+    // LMS291 at x = 0.5, looking ahead: the line y = 0 last leaves the footprint at x = 0.4.
+    EXPECT_NEAR(GroundReferenceS(0.5, 0.0, 1.0, 0.0, v), -0.1, 1e-12);
+}
+
+TEST(Column, GroundReferenceOfPannedScannerFollowsThePanAngle) {
+    const VehicleParams v;
+    const double a = 65.0 * kDeg;
+    // The line leaves through the front edge x = 0.4 while |y| <= 0.7 holds.
+    EXPECT_NEAR(GroundReferenceS(0.5, 0.0, std::cos(a), std::sin(a), v), -0.1 / std::cos(a),
+                1e-12);
+}
+
+TEST(Column, LineMissingTheFootprintTakesTheFarthestCorner) {
+    const VehicleParams v;
+    // Sideways from x = 0.5: the line x = 0.5 never crosses the footprint (x <= 0.4).
+    EXPECT_NEAR(GroundReferenceS(0.5, 0.0, 0.0, 1.0, v), 0.7, 1e-12);
+}
+
+TEST(Column, RoofSensorColumnsLeaveThroughTheNearestEdge) {
+    const VehicleParams v;  // footprint x in [-2, 0.4], y in [-0.7, 0.7]
+    EXPECT_NEAR(GroundReferenceS(-0.8, 0.0, 1.0, 0.0, v), 1.2, 1e-12);   // forward
+    EXPECT_NEAR(GroundReferenceS(-0.8, 0.0, -1.0, 0.0, v), 1.2, 1e-12);  // backward
+    EXPECT_NEAR(GroundReferenceS(-0.8, 0.0, 0.0, 1.0, v), 0.7, 1e-12);   // left
+}
+
+TEST(Column, PrincipalDirectionPointsToTheBulkOfThePoints) {
+    const double dx[] = {1.0, 2.0, 3.0, -0.1};
+    const double dy[] = {1.0, 2.0, 3.0, -0.1};
+    double ux = 0.0;
+    double uy = 0.0;
+    ASSERT_TRUE(PrincipalDirection(dx, dy, 4, &ux, &uy));
+    EXPECT_NEAR(ux, std::sqrt(0.5), 1e-9);
+    EXPECT_NEAR(uy, std::sqrt(0.5), 1e-9);
+}
+
+TEST(Column, PrincipalDirectionOfNothingIsUndefined) {
+    const double zero[] = {0.0, 0.0};
+    double ux = 7.0;
+    double uy = 7.0;
+    EXPECT_FALSE(PrincipalDirection(zero, zero, 2, &ux, &uy));
+    EXPECT_EQ(ux, 7.0);
+    EXPECT_FALSE(PrincipalDirection(zero, zero, 0, &ux, &uy));
+}
+
+TEST(Column, FrameProjectsOntoTheDirection) {
+    const VehicleParams v;
+    const ColumnFrame f = MakeColumnFrame(0.5, 0.0, 1.4, 0.0, 2.0, v);
+    EXPECT_NEAR(f.dir_y, 1.0, 1e-12);
+    EXPECT_NEAR(f.S(0.5, 3.0), 3.0, 1e-12);
+    EXPECT_NEAR(f.S(9.0, 3.0), 3.0, 1e-12);  // lateral offset is ignored
+}
+
+}  // namespace
+}  // namespace undergrowth::scan

@@ -1,0 +1,135 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "undergrowth/scan/ground.hpp"
+
+namespace undergrowth::scan {
+namespace {
+
+std::vector<PlanePoint> Line(double s0, double s1, double step, double slope, double z0 = 0.0) {
+    std::vector<PlanePoint> pts;
+    for (double s = s0; s <= s1 + 1e-9; s += step) {
+        pts.push_back({static_cast<float>(s), static_cast<float>(z0 + slope * (s - s0))});
+    }
+    return pts;
+}
+
+std::vector<std::int32_t> Reps(const std::vector<PlanePoint>& pts, double d_min = 0.2,
+                               double climb_deg = 45.0) {
+    std::vector<std::int32_t> reps;
+    RepresentativeSearch search{d_min, std::tan(climb_deg * 3.14159265358979 / 180.0)};
+    ExtractRepresentatives(pts.data(), pts.size(), {0.0F, 0.0F}, search, &reps);
+    return reps;
+}
+
+TEST(Ground, FlatGroundIsFollowedToTheEnd) {
+    const auto pts = Line(0.05, 10.0, 0.05, 0.0);
+    const auto reps = Reps(pts);
+    ASSERT_FALSE(reps.empty());
+    EXPECT_EQ(reps.back(), static_cast<std::int32_t>(pts.size()) - 1);
+    // Uniform distribution: consecutive representatives about d_min apart, never farther.
+    for (std::size_t i = 1; i < reps.size(); ++i) {
+        EXPECT_LE(pts[reps[i]].s - pts[reps[i - 1]].s, 0.2F + 1e-5F);
+    }
+}
+
+TEST(Ground, RepresentativesAreStrictlyIncreasingInS) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> s(0.0F, 15.0F);
+    std::uniform_real_distribution<float> z(-0.5F, 1.5F);
+    std::vector<PlanePoint> pts(500);
+    for (auto& p : pts) p = {s(rng), z(rng)};
+    std::sort(pts.begin(), pts.end(), [](auto a, auto b) { return a.s < b.s; });
+    const auto reps = Reps(pts);
+    float prev_s = 0.0F;
+    float prev_z = 0.0F;
+    for (std::int32_t r : reps) {
+        EXPECT_GT(pts[r].s, prev_s);
+        EXPECT_LT(std::abs(pts[r].z - prev_z), pts[r].s - prev_s);  // within 45 degrees
+        prev_s = pts[r].s;
+        prev_z = pts[r].z;
+    }
+}
+
+TEST(Ground, TwentyDegreeRampIsClimbed) {
+    auto pts = Line(0.05, 3.0, 0.05, 0.0);
+    const auto ramp = Line(3.05, 8.0, 0.05, std::tan(20.0 * 3.14159265 / 180.0), 0.0);
+    pts.insert(pts.end(), ramp.begin(), ramp.end());
+    const auto reps = Reps(pts);
+    EXPECT_NEAR(pts[reps.back()].s, 8.0F, 1e-4F);
+    EXPECT_NEAR(pts[reps.back()].z, 4.95 * std::tan(20.0 * 3.14159265 / 180.0), 1e-3);
+}
+
+TEST(Ground, SeventyDegreeWallIsNotGround) {
+    auto pts = Line(0.05, 3.0, 0.05, 0.0);
+    const auto wall = Line(3.02, 3.6, 0.02, std::tan(70.0 * 3.14159265 / 180.0), 0.0);
+    pts.insert(pts.end(), wall.begin(), wall.end());
+    const auto reps = Reps(pts);
+    for (std::int32_t r : reps) EXPECT_LE(pts[r].z, 0.06F);
+    EXPECT_LE(pts[reps.back()].s, 3.05F);
+}
+
+TEST(Ground, LowestPointBeneathVegetationWins) {
+    // Above every ground point at s = 0.1 k a higher grass return: the ground is found.
+    std::vector<PlanePoint> pts;
+    for (int k = 1; k <= 60; ++k) {
+        const float s = 0.1F * k;
+        pts.push_back({s, 0.0F});
+        pts.push_back({s + 0.01F, 0.3F});
+    }
+    const auto reps = Reps(pts);
+    for (std::int32_t r : reps) EXPECT_EQ(pts[r].z, 0.0F);
+    EXPECT_GT(pts[reps.back()].s, 5.9F);
+}
+
+TEST(Ground, EmptyWindowSearchContinuesToTheNextPointInTheCone) {
+    // Ground to 2 m, a shadow, ground again from 5 m (a gap beyond d_min).
+    auto pts = Line(0.1, 2.0, 0.1, 0.0);
+    const auto far = Line(5.0, 6.0, 0.1, 0.0);
+    pts.insert(pts.end(), far.begin(), far.end());
+    const auto reps = Reps(pts);
+    EXPECT_NEAR(pts[reps.back()].s, 6.0F, 1e-4F);
+}
+
+TEST(Ground, NothingInTheConeGivesNoRepresentative) {
+    const std::vector<PlanePoint> pts = {{0.1F, 1.0F}, {0.2F, 2.0F}};
+    EXPECT_TRUE(Reps(pts).empty());
+    EXPECT_TRUE(Reps({}).empty());
+}
+
+TEST(Ground, ClassesFollowTheBands) {
+    const ClassBands b;  // 0.1, 0.3, 2.0
+    EXPECT_EQ(ClassOfHeight(0.0F, b), PointClass::kGround);
+    EXPECT_EQ(ClassOfHeight(-0.1F, b), PointClass::kGround);
+    EXPECT_EQ(ClassOfHeight(-0.11F, b), PointClass::kBeneathGround);
+    EXPECT_EQ(ClassOfHeight(0.2F, b), PointClass::kNearGround);
+    EXPECT_EQ(ClassOfHeight(1.0F, b), PointClass::kFarGround);
+    EXPECT_EQ(ClassOfHeight(2.5F, b), PointClass::kSky);
+}
+
+TEST(GroundProfile, InterpolatesAndExtrapolatesOnlyNearItsEnds) {
+    GroundProfile g;
+    g.Reset({-0.1F, 0.0F});
+    g.Append({1.0F, 0.0F});
+    g.Append({2.0F, 1.0F});
+    EXPECT_FLOAT_EQ(g.HeightAt(1.5F, 1.0F), 0.5F);
+    EXPECT_FLOAT_EQ(g.HeightAt(2.0F, 1.0F), 1.0F);
+    EXPECT_FLOAT_EQ(g.HeightAt(2.5F, 1.0F), 1.5F);  // continues the last segment
+    EXPECT_TRUE(std::isnan(g.HeightAt(3.5F, 1.0F)));
+    EXPECT_FLOAT_EQ(g.HeightAt(-0.6F, 1.0F), 0.0F);  // level with gr_0 behind it
+    EXPECT_TRUE(std::isnan(g.HeightAt(-1.2F, 1.0F)));
+}
+
+TEST(GroundProfile, SingleNodeIsLevel) {
+    GroundProfile g;
+    g.Reset({0.0F, 0.2F});
+    EXPECT_FLOAT_EQ(g.HeightAt(0.5F, 1.0F), 0.2F);
+    EXPECT_TRUE(std::isnan(g.HeightAt(1.5F, 1.0F)));
+}
+
+}  // namespace
+}  // namespace undergrowth::scan
