@@ -2,7 +2,11 @@
 # Built by scikit-build-core from pyproject.toml (`pip install .`), or directly with CMake for
 # the C++ library and its tests alone (`cmake -B build -DUNDERGROWTH_BUILD_PYTHON=OFF`).
 cmake_minimum_required(VERSION 3.18)
-project(undergrowth VERSION 0.1.0 LANGUAGES CXX)
+# The version is written once, in pyproject.toml.
+file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/pyproject.toml" _ug_version_line
+     REGEX "^version = \"[0-9]+\\.[0-9]+\\.[0-9]+\"$" LIMIT_COUNT 1)
+string(REGEX MATCH "[0-9]+\\.[0-9]+\\.[0-9]+" UNDERGROWTH_VERSION "${_ug_version_line}")
+project(undergrowth VERSION ${UNDERGROWTH_VERSION} LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -46,8 +46,8 @@ inline FieldInfo NonNegative(const char* key, const char* unit, const char* doc)
     return f;
 }
 /// A value in [lo, hi], or (lo, hi) when open.
-inline FieldInfo Between(const char* key, const char* unit, const char* doc, double lo,
-                         double hi, bool open = false) {
+inline FieldInfo Between(const char* key, const char* unit, const char* doc, double lo, double hi,
+                         bool open = false) {
     FieldInfo f{key, unit, doc, lo, hi, open, open};
     return f;
 }
@@ -57,31 +57,31 @@ constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 /// The robot: size, wheels and driving limits (paper Sec. III). Vehicle frame: origin on the
 /// ground midway between the front wheels' contact points, x forward, y left, z up.
 struct VehicleParams {
-    double length = 2.4;            ///< [m] footprint length (RAVON: a city car).
-    double width = 1.4;             ///< [m] footprint width.
-    double height = 2.0;            ///< [m] height including sensors; above it is SKY.
-    double front_x = 0.4;           ///< [m] x of the footprint's front edge (the bumper).
-    double wheel_diameter = 0.8;    ///< [m] wheel diameter; half of it bounds negative gaps.
-    double ground_clearance = 0.3;  ///< [m] underbody clearance; NEAR_GROUND ends here.
-    double max_step = 0.3;          ///< [m] highest vertical step the wheels climb.
-    double climb_limit_deg = 45.0;  ///< [deg] steepest slope the robot ascends.
+    double length = 2.4;              ///< [m] footprint length (RAVON: a city car).
+    double width = 1.4;               ///< [m] footprint width.
+    double height = 2.0;              ///< [m] height including sensors; above it is SKY.
+    double front_x = 0.4;             ///< [m] x of the footprint's front edge (the bumper).
+    double wheel_diameter = 0.8;      ///< [m] wheel diameter; half of it bounds negative gaps.
+    double ground_clearance = 0.3;    ///< [m] underbody clearance; NEAR_GROUND ends here.
+    double max_step = 0.3;            ///< [m] highest vertical step the wheels climb.
+    double climb_limit_deg = 45.0;    ///< [deg] steepest slope the robot ascends.
     double descent_limit_deg = 45.0;  ///< [deg] steepest slope the robot descends.
-    double max_speed = 2.0;         ///< [m/s] top speed.
-    double creep_speed = 0.05;      ///< [m/s] tactile creep speed.
+    double max_speed = 2.0;           ///< [m/s] top speed.
+    double creep_speed = 0.05;        ///< [m/s] tactile creep speed.
 
     double ClimbLimit() const { return climb_limit_deg * kDegToRad; }      ///< [rad]
     double DescentLimit() const { return descent_limit_deg * kDegToRad; }  ///< [rad]
-    double RearX() const { return front_x - length; }                     ///< [m]
-    double HalfWidth() const { return 0.5 * width; }                      ///< [m]
+    double RearX() const { return front_x - length; }                      ///< [m]
+    double HalfWidth() const { return 0.5 * width; }                       ///< [m]
 
     template <class Self, class F>
     static void Fields(Self& p, F&& f) {
         f(p.length, Positive("length", "m", "footprint length (paper Sec. III: a city car)"));
         f(p.width, Positive("width", "m", "footprint width"));
-        f(p.height, Positive("height", "m",
-                             "height including sensors; structures above it are SKY"));
-        f(p.front_x, Finite("front_x", "m",
-                            "x of the footprint's front edge (bumper) in the vehicle frame"));
+        f(p.height,
+          Positive("height", "m", "height including sensors; structures above it are SKY"));
+        f(p.front_x,
+          Finite("front_x", "m", "x of the footprint's front edge (bumper) in the vehicle frame"));
         f(p.wheel_diameter, Positive("wheel_diameter", "m",
                                      "wheel diameter; a gap longer than half of it is a hole"));
         f(p.ground_clearance, Positive("ground_clearance", "m",
@@ -100,12 +100,12 @@ struct VehicleParams {
 /// transform vehicle_T_sensor as translation and roll-pitch-yaw (applied yaw, then pitch, then
 /// roll, i.e. R = Rz(yaw) Ry(pitch) Rx(roll)). RAVON: LMS291 at the front, 1.4 m high.
 struct MountParams {
-    double x = 0.5;           ///< [m]
-    double y = 0.0;           ///< [m]
-    double z = 1.4;           ///< [m] height over the wheel contact plane.
-    double roll_deg = 0.0;    ///< [deg]
-    double pitch_deg = 0.0;   ///< [deg]
-    double yaw_deg = 0.0;     ///< [deg]
+    double x = 0.5;          ///< [m]
+    double y = 0.0;          ///< [m]
+    double z = 1.4;          ///< [m] height over the wheel contact plane.
+    double roll_deg = 0.0;   ///< [deg]
+    double pitch_deg = 0.0;  ///< [deg]
+    double yaw_deg = 0.0;    ///< [deg]
 
     template <class Self, class F>
     static void Fields(Self& p, F&& f) {
@@ -136,15 +136,15 @@ struct ScanParams {
                                 "horizontal range cut-off; sample density is too low beyond "
                                 "(paper Sec. V: about 20 m)"));
         f(p.min_range, NonNegative("min_range", "m", "returns closer to the sensor are dropped"));
-        f(p.d_min, Positive("d_min", "m",
-                            "search distance of Eq. 1 for the next ground representative"));
+        f(p.d_min,
+          Positive("d_min", "m", "search distance of Eq. 1 for the next ground representative"));
         f(p.lookahead, NonNegative("lookahead", "m",
                                    "a representative is dropped when a return this far ahead "
                                    "lies lower than the climb limit allows (it was vegetation)"));
-        f(p.ground_band, Positive("ground_band", "m",
-                                  "points within this height of the surface are GROUND"));
-        f(p.sky_margin, NonNegative("sky_margin", "m",
-                                    "margin over vehicle.height before a point is SKY"));
+        f(p.ground_band,
+          Positive("ground_band", "m", "points within this height of the surface are GROUND"));
+        f(p.sky_margin,
+          NonNegative("sky_margin", "m", "margin over vehicle.height before a point is SKY"));
         f(p.extrapolation, NonNegative("extrapolation", "m",
                                        "points up to this far beyond the last ground "
                                        "representative are judged against the last segment; "

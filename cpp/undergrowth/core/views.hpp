@@ -17,7 +17,7 @@ struct Vec3 {
 
 /// An (N, 3) array of float32 or float64 coordinates [m].
 struct PointsView {
-    const float* f32 = nullptr;   ///< set one of f32 / f64 (or neither when n == 0).
+    const float* f32 = nullptr;  ///< set one of f32 / f64 (or neither when n == 0).
     const double* f64 = nullptr;
     std::size_t n = 0;
     std::int64_t row_stride = 3;  ///< [elements] between consecutive points.

@@ -11,9 +11,9 @@ namespace undergrowth::scan {
 /// A column in the gravity-aligned vehicle frame. In-plane coordinates of a point p:
 /// s = (p_xy - foot) . dir [m], z = p_z [m].
 struct ColumnFrame {
-    double foot_x = 0.0;    ///< [m] sensor foot (sensor origin projected to the xy plane).
-    double foot_y = 0.0;    ///< [m]
-    double dir_x = 1.0;     ///< unit horizontal direction of the column.
+    double foot_x = 0.0;  ///< [m] sensor foot (sensor origin projected to the xy plane).
+    double foot_y = 0.0;  ///< [m]
+    double dir_x = 1.0;   ///< unit horizontal direction of the column.
     double dir_y = 0.0;
     double sensor_z = 0.0;  ///< [m] sensor height in the same frame.
     double gr0_s = 0.0;     ///< [m] s of the ground reference gr_0 (at z = 0).

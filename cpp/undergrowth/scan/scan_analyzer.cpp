@@ -76,8 +76,8 @@ void ScanAnalyzer::AnalyzeCloud(const PointsView& points, const Vec3& sensor,
     }
     Gather(points, sensor, columns, /*single_column=*/false, out);
     GroupByKey();
-    const DirectionFrom how = columns != nullptr ? DirectionFrom::kPoints
-                                                 : DirectionFrom::kBinCentre;
+    const DirectionFrom how =
+        columns != nullptr ? DirectionFrom::kPoints : DirectionFrom::kBinCentre;
     for (std::size_t g = 0; g + 1 < group_begin_.size(); ++g) {
         AnalyzeColumn(grouped_.data() + group_begin_[g], grouped_.data() + group_begin_[g + 1],
                       sensor, how, out);
@@ -85,8 +85,8 @@ void ScanAnalyzer::AnalyzeCloud(const PointsView& points, const Vec3& sensor,
 }
 
 // Keeps the usable points, relative to the sensor foot, with their column key.
-void ScanAnalyzer::Gather(const PointsView& points, const Vec3& sensor,
-                          const ColumnsView* columns, bool single_column, ScanResult* out) {
+void ScanAnalyzer::Gather(const PointsView& points, const Vec3& sensor, const ColumnsView* columns,
+                          bool single_column, ScanResult* out) {
     const std::size_t n = points.n;
     out->Reset(n);
     gathered_.clear();
@@ -116,8 +116,8 @@ void ScanAnalyzer::Gather(const PointsView& points, const Vec3& sensor,
             const double a = (std::atan2(dy, dx) + kPi) * bin_scale;
             key = std::min(azimuth_bins_ - 1, std::max(0, static_cast<std::int32_t>(a)));
         }
-        gathered_.push_back({static_cast<float>(dx), static_cast<float>(dy),
-                             static_cast<float>(z), static_cast<std::int32_t>(i), key});
+        gathered_.push_back({static_cast<float>(dx), static_cast<float>(dy), static_cast<float>(z),
+                             static_cast<std::int32_t>(i), key});
     }
 }
 
@@ -141,7 +141,8 @@ void ScanAnalyzer::GroupByKey() {
         for (std::size_t k = 0; k < range; ++k) {
             if (count[k + 1] > count[k]) group_begin_.push_back(count[k]);
         }
-        for (const Gathered& g : gathered_) grouped_[count[static_cast<std::size_t>(g.key - lo)]++] = g;
+        for (const Gathered& g : gathered_)
+            grouped_[count[static_cast<std::size_t>(g.key - lo)]++] = g;
     } else {
         grouped_ = gathered_;
         std::stable_sort(grouped_.begin(), grouped_.end(),

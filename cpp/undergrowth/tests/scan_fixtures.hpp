@@ -110,8 +110,7 @@ private:
         *t1 = std::min(*t1, b);
         return *t0 < *t1;
     }
-    static bool Intersect(double ps, double pz, double ds, double dz, const Segment& g,
-                          double* t) {
+    static bool Intersect(double ps, double pz, double ds, double dz, const Segment& g, double* t) {
         const double es = g.s1 - g.s0;
         const double ez = g.z1 - g.z0;
         const double den = ds * ez - dz * es;

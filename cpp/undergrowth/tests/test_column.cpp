@@ -19,8 +19,7 @@ TEST(Column, GroundReferenceOfPannedScannerFollowsThePanAngle) {
     const VehicleParams v;
     const double a = 65.0 * kDeg;
     // The line leaves through the front edge x = 0.4 while |y| <= 0.7 holds.
-    EXPECT_NEAR(GroundReferenceS(0.5, 0.0, std::cos(a), std::sin(a), v), -0.1 / std::cos(a),
-                1e-12);
+    EXPECT_NEAR(GroundReferenceS(0.5, 0.0, std::cos(a), std::sin(a), v), -0.1 / std::cos(a), 1e-12);
 }
 
 TEST(Column, LineMissingTheFootprintTakesTheFarthestCorner) {

@@ -231,7 +231,8 @@ TEST(ScanAnalyzer, NanRowsAreUnknownAndTheRestAsIfTheyWereAbsent) {
     std::vector<double> with_nan;
     for (std::size_t i = 0; i < beams.size(); ++i) {
         with_nan.insert(with_nan.end(), xyz.begin() + 3 * i, xyz.begin() + 3 * i + 3);
-        with_nan.insert(with_nan.end(), {std::nan(""), 1.0, std::numeric_limits<double>::infinity()});
+        with_nan.insert(with_nan.end(),
+                        {std::nan(""), 1.0, std::numeric_limits<double>::infinity()});
     }
     ScanAnalyzer a{Config()};
     const ScanResult r = a.AnalyzeScan(PointsView::Of(with_nan.data(), 2 * beams.size()), kSensor);

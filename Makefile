@@ -1,0 +1,56 @@
+# Two commands on a fresh clone:  make demo   and   make test.
+# Everything lives in .venv; the C++ build tree is build/dev (shared by the Python extension
+# and the GoogleTest suite). An editable install rebuilds the extension when C++ changes.
+
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+BUILD  := build/dev
+STAMP  := $(VENV)/.installed
+DEMO_OUT ?= results/demo
+
+CPP_SOURCES := $(shell find cpp python/bindings -name '*.cpp' -o -name '*.hpp' 2>/dev/null)
+PY_SOURCES  := python tests bench docs
+
+.PHONY: all demo test install test-cpp test-python lint format bench clean
+
+all: test
+
+$(STAMP): pyproject.toml CMakeLists.txt
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet "scikit-build-core>=0.10" "nanobind>=2.4"
+	$(PY) -m pip install --quiet --no-build-isolation -e ".[test]" \
+	    -Cbuild-dir=$(BUILD) -Ceditable.rebuild=true -Ceditable.verbose=false \
+	    -Ccmake.define.UNDERGROWTH_BUILD_TESTS=ON
+	touch $@
+
+install: $(STAMP)
+
+demo: install
+	$(VENV)/bin/undergrowth demo --output $(DEMO_OUT)
+
+test: install lint test-cpp test-python
+
+test-cpp: install
+	cmake --build $(BUILD)
+	ctest --test-dir $(BUILD) --output-on-failure
+
+test-python: install
+	$(PY) -m pytest -q
+
+lint: install
+	$(VENV)/bin/ruff check $(PY_SOURCES)
+	$(VENV)/bin/ruff format --check $(PY_SOURCES)
+	$(VENV)/bin/clang-format --dry-run --Werror $(CPP_SOURCES)
+
+format: install
+	$(VENV)/bin/ruff check --fix $(PY_SOURCES)
+	$(VENV)/bin/ruff format $(PY_SOURCES)
+	$(VENV)/bin/clang-format -i $(CPP_SOURCES)
+
+bench: install
+	$(PY) bench/bench_scan.py
+
+clean:
+	rm -rf build $(VENV) results

@@ -1,0 +1,16 @@
+# The nanobind extension `undergrowth._core`. Built by scikit-build-core (pip install .).
+if(NOT DEFINED SKBUILD)
+  message(STATUS "undergrowth: building the Python extension outside pip; "
+                 "`pip install .` is the supported way to get the Python package.")
+endif()
+
+find_package(Python 3.10 REQUIRED COMPONENTS Interpreter Development.Module)
+execute_process(
+  COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
+  OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
+find_package(nanobind CONFIG REQUIRED)
+
+nanobind_add_module(_core NB_STATIC core_ext.cpp)
+target_link_libraries(_core PRIVATE undergrowth_scan)
+target_compile_definitions(_core PRIVATE UNDERGROWTH_VERSION="${PROJECT_VERSION}")
+install(TARGETS _core LIBRARY DESTINATION undergrowth COMPONENT python)

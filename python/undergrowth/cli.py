@@ -1,0 +1,163 @@
+"""The ``undergrowth`` command line.
+
+undergrowth --version
+undergrowth dump-config [--config FILE] [--output FILE]
+undergrowth analyze SCAN.bin --sensor-height 1.73 [--output DIR]
+undergrowth demo [--output DIR]
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+import numpy as np
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from undergrowth import __version__
+
+app = typer.Typer(
+    name="undergrowth",
+    help="LiDAR obstacle detection for ground robots in vegetated off-road terrain.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+console = Console()
+err_console = Console(stderr=True)
+log = logging.getLogger("undergrowth")
+
+
+def _version(value: bool) -> None:
+    if value:
+        from undergrowth import _core
+
+        console.print(f"undergrowth {__version__} (core extension {_core.__file__})")
+        raise typer.Exit()
+
+
+@app.callback()
+def main(
+    version: bool = typer.Option(
+        False, "--version", callback=_version, is_eager=True, help="Print the version and exit."
+    ),
+    verbose: bool = typer.Option(False, "--verbose", "-v", help="Log progress."),
+) -> None:
+    logging.basicConfig(level=logging.INFO if verbose else logging.WARNING, format="%(message)s")
+
+
+def _fail(message: str, code: int = 2) -> None:
+    err_console.print(f"[bold red]error:[/] {message}", highlight=False)
+    raise typer.Exit(code)
+
+
+def _load_config(path: Path | None):
+    from undergrowth.config import Config, ConfigError
+
+    try:
+        return Config.from_yaml(path) if path is not None else Config()
+    except ConfigError as e:
+        _fail(str(e))
+
+
+@app.command("dump-config")
+def dump_config(
+    config: Path | None = typer.Option(None, "--config", "-c", help="Start from this YAML."),
+    output: Path | None = typer.Option(None, "--output", "-o", help="Write here, not stdout."),
+) -> None:
+    """Print every parameter with its default (RAVON), unit and meaning, as YAML."""
+    cfg = _load_config(config)
+    if output is None:
+        typer.echo(cfg.to_yaml_text(), nl=False)
+    else:
+        cfg.to_yaml(output)
+        console.print(f"wrote {output}")
+
+
+@app.command()
+def analyze(
+    scan: Path = typer.Argument(..., help="A KITTI-format .bin scan (float32 x, y, z, i)."),
+    sensor_height: float = typer.Option(
+        ..., "--sensor-height", help="Sensor height over the ground [m]."
+    ),
+    config: Path | None = typer.Option(None, "--config", "-c", help="Configuration YAML."),
+    output: Path = typer.Option(Path("results/analyze"), "--output", "-o", help="Output folder."),
+    extent: float = typer.Option(25.0, help="Half width of the top view [m]."),
+) -> None:
+    """Analyse one scan: writes a SemanticKITTI .label of our classes and a top-view PNG.
+
+    The scan is taken as level (no roll or pitch) with the sensor at --sensor-height over the
+    wheel contact plane, at the mount's x and y. Each .label entry holds the PointClass in its
+    low 16 bits and the obstacle type in the high 16.
+    """
+    from undergrowth import ScanAnalyzer
+    from undergrowth.io.kitti import KittiFormatError, encode_labels, read_bin, write_label
+    from undergrowth.viz.colors import CLASS_COLORS
+    from undergrowth.viz.figures import top_view
+
+    if not np.isfinite(sensor_height) or sensor_height <= 0.0:
+        _fail(f"--sensor-height: must be a positive number of metres, got {sensor_height}")
+    cfg = _load_config(config)
+    cfg.mount.z = sensor_height
+    try:
+        raw = read_bin(scan)
+    except KittiFormatError as e:
+        _fail(str(e))
+    sensor = np.array([cfg.mount.x, cfg.mount.y, cfg.mount.z])
+    points = raw[:, :3].astype(np.float64) + sensor
+    res = ScanAnalyzer(cfg).analyze_cloud(points, sensor)
+    stem = scan.stem
+    label_path = write_label(output / f"{stem}.label", encode_labels(res.label, res.obstacle))
+    png = top_view(
+        output / f"{stem}_top.png",
+        points[:, :2] - sensor[:2],
+        res.label,
+        CLASS_COLORS,
+        title=f"{scan.name}: point classes",
+        extent=extent,
+    )
+    table = Table(title=f"{scan.name}: {len(res)} points")
+    table.add_column("class")
+    table.add_column("points", justify="right")
+    table.add_column("share", justify="right")
+    for value, (name, _) in CLASS_COLORS.items():
+        count = int(np.sum(res.label == value))
+        table.add_row(name, str(count), f"{100.0 * count / max(1, len(res)):.1f} %")
+    console.print(table)
+    console.print(f"wrote {label_path} and {png}")
+
+
+@app.command()
+def demo(
+    output: Path = typer.Option(Path("results/demo"), "--output", "-o", help="Output folder."),
+    config: Path | None = typer.Option(None, "--config", "-c", help="Configuration YAML."),
+) -> None:
+    """Run the analyzer on the built-in scenes and write pictures and a summary."""
+    from undergrowth.demo import run_demo
+
+    cfg = _load_config(config)
+    rows = run_demo(output, cfg)
+    table = Table(title="undergrowth demo: built-in synthetic vertical scans (RAVON LMS291)")
+    for col in ("scan", "points", "ground", "near", "far", "sky", "beneath", "critical", "picture"):
+        table.add_column(col, justify="left" if col in ("scan", "picture") else "right")
+    for r in rows:
+        c = r["classes"]
+        table.add_row(
+            r["scan"],
+            str(r["points"]),
+            str(c["ground"]),
+            str(c["near_ground"]),
+            str(c["far_ground"]),
+            str(c["sky"]),
+            str(c["beneath_ground"]),
+            str(r["critical_points"]),
+            r["picture"],
+        )
+    console.print(table)
+    console.print(f"pictures and summary.json in {output}/")
+
+
+if __name__ == "__main__":
+    app()

@@ -1,0 +1,1 @@
+"""Reading and writing LiDAR data (KITTI / SemanticKITTI first; more loaders follow)."""

@@ -1,0 +1,1 @@
+"""Pictures of what undergrowth sees: PNG figures (matplotlib), later Rerun and MCAP."""
