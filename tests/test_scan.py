@@ -96,10 +96,10 @@ def test_rock_face_stands_out_and_ground_behind_is_found(analyzer):
 
 
 def test_branch_above_the_robot_is_sky(analyzer):
-    scan = synthetic_scan("overhang")
+    scan = synthetic_scan("high_branch")
     res = analyzer.analyze_scan(scan.points, scan.sensor)
     branch = scan.is_material("branch")
-    assert branch.sum() > 5
+    assert branch.sum() >= 2
     assert np.all(res.label[branch] == P.SKY)
 
 
@@ -195,7 +195,7 @@ def test_bad_columns_name_the_argument(analyzer):
 
 def _two_scan_cloud():
     a = synthetic_scan("rock", yaw_deg=0.0)
-    b = synthetic_scan("overhang", yaw_deg=40.0)
+    b = synthetic_scan("high_branch", yaw_deg=40.0)
     pts = np.vstack([a.points, b.points])
     col = np.r_[np.full(len(a.points), 7), np.full(len(b.points), 3)].astype(np.uint16)
     return a, b, pts, col

@@ -6,8 +6,13 @@ target_include_directories(undergrowth_core PUBLIC $<BUILD_INTERFACE:${PROJECT_S
 target_compile_options(undergrowth_core PRIVATE -Wall -Wextra -Wpedantic)
 
 add_library(undergrowth_scan STATIC
+  scan/clustering.cpp
   scan/column.cpp
+  scan/column_data.cpp
   scan/ground.cpp
+  scan/surface.cpp
+  scan/terrain.cpp
+  scan/vegetation.cpp
   scan/scan_result.cpp
   scan/scan_analyzer.cpp
 )

@@ -19,9 +19,20 @@ __all__ = ["MATERIALS", "Scene2D", "SyntheticScan", "scan_names", "synthetic_sca
 #: Material codes of synthetic returns.
 MATERIALS = ("terrain", "rock", "grass", "wood", "branch", "canopy", "wall")
 
-# RAVON's LMS291 on its mount, in the gravity-aligned vehicle frame.
+# RAVON's scanner mount, in the gravity-aligned vehicle frame.
 _SENSOR = np.array([0.5, 0.0, 1.4])
-_ANGLES_DEG = np.linspace(-90.0, 90.0, 361)  # straight down to straight up, 0.5 degree apart
+
+#: Elevation angles [deg] of one column of each sensor model (data-sheet beam tables).
+BEAM_TABLES = {
+    # SICK LMS291 in RAVON's vertical mount: straight down to straight up, 0.5 degree apart.
+    "lms291": np.linspace(-90.0, 90.0, 361),
+    # Velodyne HDL-64E: upper block +2 to -8.33 deg (1/3 deg), lower block -8.83 to -24.33 deg.
+    "hdl64": np.r_[np.linspace(2.0, -8.33, 32), np.linspace(-8.83, -24.33, 32)],
+    # Ouster OS1-64 (uniform, 33.2 deg field of view).
+    "os1_64": np.linspace(-16.6, 16.6, 64),
+    # Velodyne VLP-16: -15 to +15 deg, 2 deg apart.
+    "vlp16": np.linspace(-15.0, 15.0, 16),
+}
 
 
 @dataclass
@@ -118,11 +129,20 @@ def _flat() -> Scene2D:
     return Scene2D().terrain([(-3.0, 0.0), (60.0, 0.0)])
 
 
+def _rough(seed: int = 5) -> Scene2D:
+    rng = np.random.default_rng(seed)
+    s = np.arange(-3.0, 60.0, 0.25)
+    z = rng.normal(0.0, 0.06, s.shape)
+    z[s < 1.0] = 0.0
+    return Scene2D().terrain(list(zip(s.tolist(), z.tolist(), strict=True)))
+
+
 def _scenes() -> dict[str, tuple[str, Scene2D]]:
     t20 = np.tan(np.radians(20.0))
     t70 = np.tan(np.radians(70.0))
     return {
         "flat": ("flat ground", _flat()),
+        "rough": ("rough ground: bumps of 6 cm standard deviation every 25 cm", _rough()),
         "ramp": (
             "flat, then a 20 degree ramp from 4 m (climbable: ground)",
             Scene2D().terrain([(-3.0, 0.0), (4.0, 0.0), (12.0, 8.0 * t20), (60.0, 8.0 * t20)]),
@@ -132,6 +152,14 @@ def _scenes() -> dict[str, tuple[str, Scene2D]]:
             _flat().segment(6.0, 0.0, 6.0 + 3.0 / t70, 3.0, "wall"),
         ),
         "rock": ("a 0.6 m rock, 0.5 m long, at 5 m", _flat().box(5.0, 5.5, 0.0, 0.6, "rock")),
+        "wide_rock": (
+            "a 0.6 m rock with a flat top 1 m long at 5 m (Eq. 1 climbs onto its top)",
+            _flat().box(5.0, 6.0, 0.0, 0.6, "rock"),
+        ),
+        "ledge": (
+            "a 0.5 m step up at 6 m; the ground stays up",
+            Scene2D().terrain([(-3.0, 0.0), (6.0, 0.0), (6.0, 0.5), (60.0, 0.5)]),
+        ),
         "ditch": (
             "a ditch 1.2 m wide and 1 m deep at 6 m",
             Scene2D().terrain(
@@ -142,9 +170,21 @@ def _scenes() -> dict[str, tuple[str, Scene2D]]:
             "0.6 m grass from 2 m to 14 m that beams partly penetrate",
             _flat().volume(2.0, 14.0, 0.0, 0.6, 0.8, "grass"),
         ),
-        "overhang": (
-            "a branch 2.6 m up, above the 2.0 m robot, from 4 m to 7 m",
-            _flat().segment(4.0, 2.6, 7.0, 2.6, "branch"),
+        "hidden_rock": (
+            "a 0.35 m rock hidden in 0.6 m grass at 6 m",
+            _flat().volume(2.0, 14.0, 0.0, 0.6, 0.8, "grass").box(6.0, 6.4, 0.0, 0.35, "rock"),
+        ),
+        "tree": (
+            "a 0.4 m trunk at 8 m under a canopy from 2.5 m to 6 m",
+            _flat().box(8.0, 8.4, 0.0, 6.0, "wood").volume(5.5, 11.0, 2.5, 6.0, 1.5, "canopy"),
+        ),
+        "branch": (
+            "a branch 10 cm thick crossing the path 1.0 m up at 5 m: no ground contact",
+            _flat().box(5.0, 5.1, 0.95, 0.1, "branch"),
+        ),
+        "high_branch": (
+            "a branch 10 cm thick crossing the path 2.7 m up at 5 m: above the 2.0 m robot",
+            _flat().box(5.0, 5.1, 2.65, 0.1, "branch"),
         ),
     }
 
@@ -154,14 +194,22 @@ def scan_names() -> list[str]:
     return list(_scenes())
 
 
-def synthetic_scan(name: str, seed: int = 0, yaw_deg: float = 0.0) -> SyntheticScan:
-    """A built-in scan from RAVON's LMS291 (361 beams, 0.5 degree) at pan angle yaw_deg."""
+def synthetic_scan(
+    name: str, seed: int = 0, yaw_deg: float = 0.0, beams: str = "lms291"
+) -> SyntheticScan:
+    """A built-in scene seen by one column of a sensor on RAVON's mount, at azimuth yaw_deg.
+
+    beams: "lms291" (the paper's vertical line scanner, 361 beams at 0.5 degree) or one column
+    of a spinning LiDAR: "hdl64", "os1_64", "vlp16" (see BEAM_TABLES).
+    """
     scenes = _scenes()
     if name not in scenes:
         raise ValueError(f"unknown synthetic scan '{name}'; choose from {', '.join(scenes)}")
+    if beams not in BEAM_TABLES:
+        raise ValueError(f"unknown beam table '{beams}'; choose from {', '.join(BEAM_TABLES)}")
     description, scene = scenes[name]
     rng = np.random.default_rng(seed)
-    s, z, mat = scene.cast(_SENSOR[2], np.radians(_ANGLES_DEG), rng)
+    s, z, mat = scene.cast(_SENSOR[2], np.radians(BEAM_TABLES[beams]), rng)
     yaw = np.radians(yaw_deg)
     pts = np.column_stack([_SENSOR[0] + s * np.cos(yaw), s * np.sin(yaw), z])
     return SyntheticScan(name, description, pts, _SENSOR.copy(), mat, s)

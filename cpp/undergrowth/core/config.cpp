@@ -58,6 +58,8 @@ void CheckRelations(const Config& c, std::vector<std::string>* errors) {
             "would be empty");
     require(c.vehicle.ground_clearance < c.vehicle.height,
             "vehicle.ground_clearance: must be smaller than vehicle.height");
+    require(c.vehicle.bumper_top < c.vehicle.height,
+            "vehicle.bumper_top: must be smaller than vehicle.height");
     require(c.scan.min_range < c.scan.max_range,
             "scan.min_range: must be smaller than scan.max_range");
 }

@@ -63,6 +63,7 @@ struct VehicleParams {
     double front_x = 0.4;             ///< [m] x of the footprint's front edge (the bumper).
     double wheel_diameter = 0.8;      ///< [m] wheel diameter; half of it bounds negative gaps.
     double ground_clearance = 0.3;    ///< [m] underbody clearance; NEAR_GROUND ends here.
+    double bumper_top = 0.6;          ///< [m] top edge of the spring-mounted front bumper.
     double max_step = 0.3;            ///< [m] highest vertical step the wheels climb.
     double climb_limit_deg = 45.0;    ///< [deg] steepest slope the robot ascends.
     double descent_limit_deg = 45.0;  ///< [deg] steepest slope the robot descends.
@@ -86,6 +87,10 @@ struct VehicleParams {
                                      "wheel diameter; a gap longer than half of it is a hole"));
         f(p.ground_clearance, Positive("ground_clearance", "m",
                                        "underbody clearance; NEAR_GROUND ends at this height"));
+        f(p.bumper_top, Positive("bumper_top", "m",
+                                 "top edge of the front bumper: a structure reaching lower meets "
+                                 "the bumper (tactile test), one entirely higher passes over it "
+                                 "and overhangs (paper Sec. V-D; RAVON's is not given, assumed)"));
         f(p.max_step, Positive("max_step", "m", "highest vertical step the wheels can climb"));
         f(p.climb_limit_deg,
           Between("climb_limit_deg", "deg", "steepest slope the robot ascends", 0.0, 90.0, true));
@@ -158,17 +163,110 @@ struct ScanParams {
     }
 };
 
+/// Vegetation discrimination by shadow and penetration (paper Sec. V-B, Fig. 4).
+struct VegetationParams {
+    double beam_spacing_deg = 0.0;  ///< [deg] elevation step between beams; 0: estimated.
+    double shadow_tolerance = 1.0;  ///< [beam gaps] slack of the shadow tests.
+    double flexible_share = 0.5;    ///< share of an object's points that must show penetration.
+
+    double BeamSpacing() const { return beam_spacing_deg * kDegToRad; }  ///< [rad]
+
+    template <class Self, class F>
+    static void Fields(Self& p, F&& f) {
+        f(p.beam_spacing_deg,
+          Between("beam_spacing_deg", "deg",
+                  "elevation step between neighbouring beams, the gap bare ground would show "
+                  "(LMS291: 0.5); 0 estimates it per column from the returns",
+                  0.0, 45.0));
+        f(p.shadow_tolerance,
+          NonNegative("shadow_tolerance", "beam gaps",
+                      "ground seen this many bare-ground beam gaps inside the shadow a solid "
+                      "would cast still counts as shadowed"));
+        f(p.flexible_share, Between("flexible_share", "",
+                                    "an object is vegetation when at least this share of its "
+                                    "points shows beams penetrating to the ground",
+                                    0.0, 1.0));
+    }
+};
+
+/// Roughness, negative obstacles and steps (paper Sec. V-C, Fig. 5).
+struct TerrainParams {
+    double roughness_overlap = 0.5;  ///< overlap of consecutive one-vehicle-length windows.
+    double ledge_length = 2.4;       ///< [m] elevated stretches longer than this are ledges.
+    double step_face_deg = 60.0;     ///< [deg] a step's face is at least this steep.
+
+    template <class Self, class F>
+    static void Fields(Self& p, F&& f) {
+        f(p.roughness_overlap,
+          Between("roughness_overlap", "",
+                  "overlap of consecutive roughness windows, each one vehicle length long "
+                  "(paper Sec. V-C: overlapping sections)",
+                  0.0, 0.95));
+        f(p.ledge_length,
+          Positive("ledge_length", "m",
+                   "a raised stretch of surface with a shadow behind it is an object on the "
+                   "ground if shorter than this (RAVON's length), else a ledge: a STEP"));
+        f(p.step_face_deg,
+          Between("step_face_deg", "deg",
+                  "the face of a step rises at least this steeply from its lowest to its highest "
+                  "return; the front of dense grass slants more gently",
+                  0.0, 90.0, true));
+    }
+};
+
+/// Range-adaptive DBSCAN over the non-ground points of a column (paper Sec. V-D).
+struct ClusterParams {
+    double eps_min = 0.2;         ///< [m] clustering radius next to the sensor.
+    double eps_per_metre = 0.02;  ///< [m/m] growth of the radius with range (polar sampling).
+    double eps_beams = 2.5;       ///< [beam gaps] the radius spans at least this many beam gaps.
+    int min_points = 2;           ///< DBSCAN minPts: a lone return is noise (dust, rain).
+
+    template <class Self, class F>
+    static void Fields(Self& p, F&& f) {
+        f(p.eps_min, Positive("eps_min", "m", "DBSCAN radius next to the sensor"));
+        f(p.eps_per_metre, NonNegative("eps_per_metre", "m/m",
+                                       "growth of the radius with range: laser samples spread "
+                                       "with distance (paper Sec. V-D)"));
+        f(p.eps_beams, NonNegative("eps_beams", "beam gaps",
+                                   "the radius spans at least this many beam gaps at the "
+                                   "point's range, so sparse multi-beam columns still connect"));
+        f(p.min_points,
+          Between("min_points", "", "DBSCAN minPts; smaller groups are noise (dust, rain)", 1.0,
+                  1000.0));
+    }
+};
+
+/// Severity rating of points (paper Sec. VIII-A: < 0.5 drive slowly, >= 0.5 tactile only).
+struct RatingParams {
+    double roughness_ref = 0.1;  ///< [m] roughness (std) at which ground reaches 0.49.
+
+    template <class Self, class F>
+    static void Fields(Self& p, F&& f) {
+        f(p.roughness_ref, Positive("roughness_ref", "m",
+                                    "standard deviation of the ground about its regression "
+                                    "line at which ground is rated 0.49 (slowest driving)"));
+    }
+};
+
 /// The whole configuration. Sections are visited in a fixed order by `Sections`.
 struct Config {
     VehicleParams vehicle;
     MountParams mount;
     ScanParams scan;
+    VegetationParams vegetation;
+    TerrainParams terrain;
+    ClusterParams cluster;
+    RatingParams rating;
 
     template <class Self, class F>
     static void Sections(Self& c, F&& f) {
         f("vehicle", c.vehicle);
         f("mount", c.mount);
         f("scan", c.scan);
+        f("vegetation", c.vegetation);
+        f("terrain", c.terrain);
+        f("cluster", c.cluster);
+        f("rating", c.rating);
     }
 
     /// [m] upper limit of NEAR_GROUND: the ground clearance.

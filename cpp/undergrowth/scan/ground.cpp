@@ -109,10 +109,48 @@ PointClass ClassOfHeight(float d, const ClassBands& bands) {
 
 void GroundProfile::Reset(PlanePoint gr0) {
     nodes_.clear();
+    points_.clear();
     nodes_.push_back(gr0);
+    points_.push_back(-1);
 }
 
-void GroundProfile::Append(PlanePoint node) { nodes_.push_back(node); }
+void GroundProfile::Append(PlanePoint node, std::int32_t point) {
+    nodes_.push_back(node);
+    points_.push_back(point);
+}
+
+bool GroundProfile::Insert(PlanePoint node, std::int32_t point) {
+    auto it = std::lower_bound(nodes_.begin(), nodes_.end(), node.s,
+                               [](const PlanePoint& p, float v) { return p.s < v; });
+    if (it != nodes_.end() && it->s == node.s) return false;
+    const auto k = it - nodes_.begin();
+    nodes_.insert(it, node);
+    points_.insert(points_.begin() + k, point);
+    return true;
+}
+
+void GroundProfile::Erase(std::size_t first, std::size_t last) {
+    nodes_.erase(nodes_.begin() + static_cast<std::ptrdiff_t>(first),
+                 nodes_.begin() + static_cast<std::ptrdiff_t>(last));
+    points_.erase(points_.begin() + static_cast<std::ptrdiff_t>(first),
+                  points_.begin() + static_cast<std::ptrdiff_t>(last));
+}
+
+std::size_t GroundProfile::SegmentAt(float s) const {
+    auto it = std::upper_bound(nodes_.begin(), nodes_.end(), s,
+                               [](float v, const PlanePoint& p) { return v < p.s; });
+    std::size_t k = it == nodes_.begin() ? 0 : static_cast<std::size_t>(it - nodes_.begin()) - 1;
+    return std::min(k, nodes_.size() - 2);
+}
+
+float GroundProfile::SlopeAt(float s) const {
+    if (nodes_.size() < 2) return 0.0F;
+    const std::size_t k = SegmentAt(s);
+    if (s < nodes_.front().s) return 0.0F;  // level with gr_0 behind it
+    const PlanePoint& a = nodes_[k];
+    const PlanePoint& b = nodes_[k + 1];
+    return (b.z - a.z) / (b.s - a.s);
+}
 
 float GroundProfile::HeightAt(float s, float extrapolation) const {
     const float nan = std::numeric_limits<float>::quiet_NaN();

@@ -49,17 +49,31 @@ PointClass ClassOfHeight(float d, const ClassBands& bands);
 /// The surface as a polyline through gr_0 and the representatives, strictly increasing in s.
 /// Before the first node the surface is level with gr_0 (the wheels' contact plane); past the
 /// last node it continues the last segment. Both extensions hold for `extrapolation` metres.
+/// Each node remembers the index of the column point it came from (-1 for gr_0).
 class GroundProfile {
 public:
     void Reset(PlanePoint gr0);
-    void Append(PlanePoint node);
+    void Append(PlanePoint node, std::int32_t point);
+    /// Inserts a node at its place in s; false (and no change) if a node has the same s.
+    bool Insert(PlanePoint node, std::int32_t point);
+    /// Removes nodes [first, last).
+    void Erase(std::size_t first, std::size_t last);
+
     const std::vector<PlanePoint>& Nodes() const { return nodes_; }
+    const std::vector<std::int32_t>& NodePoints() const { return points_; }
+    std::size_t size() const { return nodes_.size(); }
 
     /// Height of the surface [m] at s [m]; NaN where the surface is not known.
     float HeightAt(float s, float extrapolation) const;
+    /// Index k of the segment [k, k + 1] holding s (0 before the first node, size() - 2 past
+    /// the last); requires size() >= 2.
+    std::size_t SegmentAt(float s) const;
+    /// Rise over run of the surface at s (0 where it is a single node).
+    float SlopeAt(float s) const;
 
 private:
     std::vector<PlanePoint> nodes_;
+    std::vector<std::int32_t> points_;
 };
 
 /// Labels sorted `points` against `profile`: writes the height over the surface (NaN where

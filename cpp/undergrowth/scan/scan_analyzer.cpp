@@ -6,6 +6,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "undergrowth/scan/clustering.hpp"
+#include "undergrowth/scan/surface.hpp"
+#include "undergrowth/scan/terrain.hpp"
+#include "undergrowth/scan/vegetation.hpp"
+
 namespace undergrowth::scan {
 namespace {
 
@@ -24,23 +29,13 @@ void RequireFinite(const Vec3& v, const char* name) {
     }
 }
 
-ClassBands MakeBands(const Config& c) {
-    ClassBands b;
-    b.ground_band = static_cast<float>(c.scan.ground_band);
-    b.near_max = static_cast<float>(c.NearGroundMax());
-    b.sky_min = static_cast<float>(c.SkyMin());
-    b.extrapolation = static_cast<float>(c.scan.extrapolation);
-    return b;
-}
+constexpr float kDefaultBeamSpacing = static_cast<float>(0.5 * kPi / 180.0);  // LMS291
 
 }  // namespace
 
 ScanAnalyzer::ScanAnalyzer(const Config& config) : config_(config) {
     RequireValid(config_);
-    bands_ = MakeBands(config_);
-    search_.d_min = config_.scan.d_min;
-    search_.tan_climb = std::tan(config_.vehicle.ClimbLimit());
-    search_.lookahead = config_.scan.lookahead;
+    params_ = AnalysisParams::From(config_);
     azimuth_bins_ = std::max<std::int32_t>(
         1, static_cast<std::int32_t>(std::lround(360.0 / config_.scan.azimuth_bin_deg)));
 }
@@ -89,6 +84,7 @@ void ScanAnalyzer::Gather(const PointsView& points, const Vec3& sensor, const Co
                           bool single_column, ScanResult* out) {
     const std::size_t n = points.n;
     out->Reset(n);
+    next_cluster_ = 0;
     gathered_.clear();
     gathered_.reserve(n);
     const double max_h2 = config_.scan.max_range * config_.scan.max_range;
@@ -188,36 +184,54 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
         if (a.p.z != b.p.z) return a.p.z < b.p.z;
         return a.index < b.index;
     });
-    plane_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) plane_[i] = sorted_[i].p;
+    ColumnData& col = col_;
+    col.sensor_z = static_cast<float>(sensor.z);
+    col.p.resize(n);
+    for (std::size_t i = 0; i < n; ++i) col.p[i] = sorted_[i].p;
+    col.ResetPerPoint();
+    col.beam_elevation.clear();
+    col.beam_gap.clear();
+    col.beam_spacing = params_.beam_spacing > 0.0F ? params_.beam_spacing
+                                                   : EstimateBeamSpacing(&col, kDefaultBeamSpacing);
     // 3. Ground representatives (Eq. 1-2) from gr_0 beneath the front of the footprint.
     const PlanePoint gr0{static_cast<float>(frame.gr0_s), 0.0F};
     reps_.clear();
-    ExtractRepresentatives(plane_.data(), n, gr0, search_, &reps_);
-    profile_.Reset(gr0);
-    for (std::int32_t r : reps_) profile_.Append(plane_[r]);
-    // 4. The five classes by height over the surface (Fig. 3).
-    height_.resize(n);
-    class_.resize(n);
-    ClassifyColumn(plane_.data(), n, profile_, bands_, height_.data(), class_.data());
-    for (std::int32_t r : reps_) {
-        height_[r] = 0.0F;
-        class_[r] = PointClass::kGround;
-    }
+    ExtractRepresentatives(col.p.data(), n, gr0, params_.search, &reps_);
+    col.profile.Reset(gr0);
+    for (std::int32_t r : reps_) col.profile.Append(col.p[static_cast<std::size_t>(r)], r);
+    // 4. The five classes by height over the surface (Fig. 3), after the refinements of the
+    //    surface (lower repair, objects on the ground) and the step faces (V-C).
+    col.Classify(params_.bands);
+    RefineSurface(&col, params_);
+    // 5. Vegetation by shadow and penetration (V-B), negative obstacles and roughness (V-C).
+    AnalyzeShadows(&col, params_);
+    MarkSteps(&col, params_);
+    ComputeRoughness(&col, params_, key);
+    FindNegativeObstacles(&col, params_);
+    // 6. Clusters with the compatibility rules (V-D), and the rating.
+    const int clusters = ClusterAndJudge(&col, params_);
+    RatePoints(&col, params_);
+    // 7. Back to input order.
     for (std::size_t i = 0; i < n; ++i) {
         const auto idx = static_cast<std::size_t>(sorted_[i].index);
-        out->label[idx] = static_cast<std::uint8_t>(class_[i]);
-        out->ground_distance[idx] = height_[i];
+        out->label[idx] = static_cast<std::uint8_t>(col.cls[i]);
+        out->ground_distance[idx] = col.height[i];
         out->column[idx] = key;
+        out->obstacle[idx] = static_cast<std::uint8_t>(col.obstacle[i]);
+        out->critical[idx] = IsCritical(col.obstacle[i]) ? 1 : 0;
+        out->rating[idx] = col.rating[i];
+        out->cluster[idx] = col.cluster[i] >= 0 ? col.cluster[i] + next_cluster_ : -1;
     }
-    out->ground.push_back(gr0);
-    out->ground_column.push_back(key);
-    out->ground_index.push_back(-1);
-    for (std::int32_t r : reps_) {
-        out->ground.push_back(plane_[r]);
+    next_cluster_ += clusters;
+    const auto& nodes = col.profile.Nodes();
+    const auto& node_points = col.profile.NodePoints();
+    for (std::size_t k = 0; k < nodes.size(); ++k) {
+        out->ground.push_back(nodes[k]);
         out->ground_column.push_back(key);
-        out->ground_index.push_back(sorted_[r].index);
+        const std::int32_t pt = node_points[k];
+        out->ground_index.push_back(pt < 0 ? -1 : sorted_[static_cast<std::size_t>(pt)].index);
     }
+    out->roughness.insert(out->roughness.end(), col.windows.begin(), col.windows.end());
 }
 
 }  // namespace undergrowth::scan

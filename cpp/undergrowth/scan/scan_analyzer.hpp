@@ -7,14 +7,18 @@
 #include "undergrowth/core/config.hpp"
 #include "undergrowth/core/views.hpp"
 #include "undergrowth/scan/column.hpp"
+#include "undergrowth/scan/column_data.hpp"
 #include "undergrowth/scan/ground.hpp"
 #include "undergrowth/scan/scan_result.hpp"
 
 namespace undergrowth::scan {
 
-/// Analyses vertical sections of the terrain. Input points are in the gravity-aligned vehicle
-/// frame (DESIGN.md); NaN or infinite points, points beyond scan.max_range, nearer than
-/// scan.min_range or above the vehicle footprint come back UNKNOWN and are otherwise ignored.
+/// Analyses vertical sections of the terrain (paper Sec. V). Per column: the load-bearing
+/// surface (V-A), its refinement and steps (V-C), vegetation by shadow and penetration (V-B),
+/// negative obstacles and roughness (V-C), clustering with compatibility rules (V-D) and the
+/// rating. Input points are in the gravity-aligned vehicle frame (DESIGN.md); NaN or infinite
+/// points, points beyond scan.max_range, nearer than scan.min_range or above the vehicle
+/// footprint come back UNKNOWN and are otherwise ignored.
 ///
 /// An analyzer keeps scratch buffers between calls, so repeated calls do not allocate; it is
 /// therefore not safe to share one analyzer between threads (make one per thread).
@@ -63,8 +67,7 @@ private:
                        DirectionFrom how, ScanResult* out);
 
     Config config_;
-    ClassBands bands_;
-    RepresentativeSearch search_;
+    AnalysisParams params_;
     std::int32_t azimuth_bins_ = 720;
 
     // Scratch, reused between calls.
@@ -72,13 +75,11 @@ private:
     std::vector<Gathered> grouped_;
     std::vector<std::size_t> group_begin_;
     std::vector<Sorted> sorted_;
-    std::vector<PlanePoint> plane_;
     std::vector<double> dx_;
     std::vector<double> dy_;
     std::vector<std::int32_t> reps_;
-    std::vector<float> height_;
-    std::vector<PointClass> class_;
-    GroundProfile profile_;
+    ColumnData col_;
+    std::int32_t next_cluster_ = 0;
 };
 
 }  // namespace undergrowth::scan

@@ -114,14 +114,32 @@ TEST(Ground, ClassesFollowTheBands) {
 TEST(GroundProfile, InterpolatesAndExtrapolatesOnlyNearItsEnds) {
     GroundProfile g;
     g.Reset({-0.1F, 0.0F});
-    g.Append({1.0F, 0.0F});
-    g.Append({2.0F, 1.0F});
+    g.Append({1.0F, 0.0F}, 0);
+    g.Append({2.0F, 1.0F}, 1);
     EXPECT_FLOAT_EQ(g.HeightAt(1.5F, 1.0F), 0.5F);
     EXPECT_FLOAT_EQ(g.HeightAt(2.0F, 1.0F), 1.0F);
     EXPECT_FLOAT_EQ(g.HeightAt(2.5F, 1.0F), 1.5F);  // continues the last segment
     EXPECT_TRUE(std::isnan(g.HeightAt(3.5F, 1.0F)));
     EXPECT_FLOAT_EQ(g.HeightAt(-0.6F, 1.0F), 0.0F);  // level with gr_0 behind it
     EXPECT_TRUE(std::isnan(g.HeightAt(-1.2F, 1.0F)));
+}
+
+TEST(GroundProfile, InsertKeepsOrderAndRemembersThePoint) {
+    GroundProfile g;
+    g.Reset({0.0F, 0.0F});
+    g.Append({2.0F, 0.0F}, 5);
+    EXPECT_TRUE(g.Insert({1.0F, -0.5F}, 3));
+    EXPECT_FALSE(g.Insert({1.0F, -0.7F}, 4));
+    ASSERT_EQ(g.size(), 3U);
+    EXPECT_EQ(g.NodePoints()[1], 3);
+    EXPECT_FLOAT_EQ(g.HeightAt(1.5F, 1.0F), -0.25F);
+    EXPECT_EQ(g.SegmentAt(1.5F), 1U);
+    EXPECT_EQ(g.SegmentAt(-0.5F), 0U);
+    EXPECT_EQ(g.SegmentAt(9.0F), 1U);
+    EXPECT_FLOAT_EQ(g.SlopeAt(0.5F), -0.5F);
+    g.Erase(1, 2);
+    EXPECT_EQ(g.size(), 2U);
+    EXPECT_FLOAT_EQ(g.HeightAt(1.5F, 1.0F), 0.0F);
 }
 
 TEST(GroundProfile, SingleNodeIsLevel) {

@@ -1,0 +1,158 @@
+#include "undergrowth/scan/column_data.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace undergrowth::scan {
+
+AnalysisParams AnalysisParams::From(const Config& c) {
+    AnalysisParams a;
+    a.bands.ground_band = static_cast<float>(c.scan.ground_band);
+    a.bands.near_max = static_cast<float>(c.NearGroundMax());
+    a.bands.sky_min = static_cast<float>(c.SkyMin());
+    a.bands.extrapolation = static_cast<float>(c.scan.extrapolation);
+    a.search.d_min = c.scan.d_min;
+    a.search.tan_climb = std::tan(c.vehicle.ClimbLimit());
+    a.search.lookahead = c.scan.lookahead;
+    a.tan_climb = static_cast<float>(a.search.tan_climb);
+    a.tan_descent = static_cast<float>(std::tan(c.vehicle.DescentLimit()));
+    a.max_step = static_cast<float>(c.vehicle.max_step);
+    a.negative_length = static_cast<float>(0.5 * c.vehicle.wheel_diameter);
+    a.clearance = static_cast<float>(c.vehicle.ground_clearance);
+    a.bumper_top = static_cast<float>(c.vehicle.bumper_top);
+    a.vehicle_height = static_cast<float>(c.vehicle.height);
+    a.max_range = static_cast<float>(c.scan.max_range);
+    a.window_length = static_cast<float>(c.vehicle.length);
+    a.window_stride = static_cast<float>(c.vehicle.length * (1.0 - c.terrain.roughness_overlap));
+    a.ledge_length = static_cast<float>(c.terrain.ledge_length);
+    a.tan_step_face = static_cast<float>(std::tan(c.terrain.step_face_deg * kDegToRad));
+    a.beam_spacing = static_cast<float>(c.vegetation.BeamSpacing());
+    a.shadow_tolerance = static_cast<float>(c.vegetation.shadow_tolerance);
+    a.flexible_share = static_cast<float>(c.vegetation.flexible_share);
+    a.eps_min = static_cast<float>(c.cluster.eps_min);
+    a.eps_per_metre = static_cast<float>(c.cluster.eps_per_metre);
+    a.eps_beams = static_cast<float>(c.cluster.eps_beams);
+    a.min_points = c.cluster.min_points;
+    a.roughness_ref = static_cast<float>(c.rating.roughness_ref);
+    return a;
+}
+
+void ColumnData::ResetPerPoint() {
+    const std::size_t n = p.size();
+    height.assign(n, std::numeric_limits<float>::quiet_NaN());
+    cls.assign(n, PointClass::kUnknown);
+    flags.assign(n, 0);
+    roughness.assign(n, 0.0F);
+    cluster.assign(n, -1);
+    obstacle.assign(n, Obstacle::kNone);
+    rating.assign(n, 0.0F);
+    windows.clear();
+}
+
+void ColumnData::Classify(const ClassBands& bands) {
+    ClassifyColumn(p.data(), p.size(), profile, bands, height.data(), cls.data());
+    const auto& nodes = profile.NodePoints();
+    for (std::int32_t k : nodes) {
+        if (k < 0) continue;
+        height[static_cast<std::size_t>(k)] = 0.0F;
+        cls[static_cast<std::size_t>(k)] = PointClass::kGround;
+    }
+}
+
+float ColumnData::Elevation(std::size_t i) const { return std::atan2(p[i].z - sensor_z, p[i].s); }
+
+float ColumnData::SensorHeightOver(float s, float extrapolation) const {
+    return sensor_z - profile.HeightAt(s, extrapolation);
+}
+
+float ColumnData::SpacingAt(float elevation) const {
+    if (beam_elevation.empty()) return beam_spacing;
+    auto it = std::lower_bound(beam_elevation.begin(), beam_elevation.end(), elevation);
+    std::size_t k = static_cast<std::size_t>(it - beam_elevation.begin());
+    if (k == beam_elevation.size() ||
+        (k > 0 && elevation - beam_elevation[k - 1] < beam_elevation[k] - elevation)) {
+        --k;
+    }
+    return beam_gap[k];
+}
+
+float ColumnData::BareGap(float s, float h) const {
+    const float inf = std::numeric_limits<float>::infinity();
+    if (!(h > 0.05F)) return inf;
+    const float angle = std::atan2(h, std::max(s, 0.0F));
+    const float depression = angle - SpacingAt(-angle);
+    if (!(depression > 1e-4F)) return inf;
+    return std::max(0.0F, h / std::tan(depression) - s);
+}
+
+float ColumnData::BareGapBefore(float s, float h) const {
+    if (!(h > 0.05F) || !(s > 0.0F)) return 0.0F;
+    const float angle = std::atan2(h, s);
+    const float depression = angle + SpacingAt(-angle);
+    if (depression >= 1.5707F) return s;
+    return std::max(0.0F, s - h / std::tan(depression));
+}
+
+bool ColumnData::SurfaceSeen(std::size_t i, float before, float after, float beams,
+                             float slack) const {
+    auto allowed = [&](const PlanePoint& q) {
+        return beams * BareGap(q.s, sensor_z - q.z) + slack;
+    };
+    const float s0 = p[i].s - before;
+    std::size_t next = i;
+    for (std::size_t k = i; before > 0.0F && k-- > 0;) {  // behind
+        if (!IsGroundLevel(k)) continue;
+        if (p[next].s - p[k].s > allowed(p[k])) return false;
+        if (p[k].s < s0) break;
+        next = k;
+    }
+    const float s1 = p[i].s + after;
+    std::size_t prev = i;
+    for (std::size_t k = i + 1; k < p.size() && p[prev].s < s1; ++k) {  // ahead
+        if (!IsGroundLevel(k)) continue;
+        if (p[k].s - p[prev].s > allowed(p[prev])) return false;
+        prev = k;
+    }
+    return true;
+}
+
+float EstimateBeamSpacing(ColumnData* col, float fallback) {
+    constexpr float kSameBeam = 0.02F * 3.14159265F / 180.0F;  // firings of one beam
+    constexpr float kMaxGap = 5.0F * 3.14159265F / 180.0F;
+    std::vector<float>& e = col->scratch;
+    e.resize(col->size());
+    for (std::size_t i = 0; i < col->size(); ++i) e[i] = col->Elevation(i);
+    std::sort(e.begin(), e.end());
+    // Distinct elevations (one per beam).
+    std::vector<float>& beams = col->beam_elevation;
+    beams.clear();
+    for (float v : e) {
+        if (beams.empty() || v - beams.back() > kSameBeam) beams.push_back(v);
+    }
+    const std::size_t m = beams.size();
+    if (m < 4) {
+        beams.clear();
+        col->beam_gap.clear();
+        return fallback;
+    }
+    std::vector<float>& steps = col->scratch;  // e is no longer needed
+    steps.resize(m - 1);
+    for (std::size_t k = 1; k < m; ++k) steps[k - 1] = beams[k] - beams[k - 1];
+    std::vector<float>& gap = col->beam_gap;
+    gap.resize(m);
+    for (std::size_t k = 0; k < m; ++k) {
+        const float below = k > 0 ? steps[k - 1] : kMaxGap;
+        const float above = k + 1 < m ? steps[k] : kMaxGap;
+        gap[k] = std::min(below, above);  // a missing neighbour return widens only one side
+    }
+    auto mid = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
+    std::nth_element(steps.begin(), mid, steps.end());
+    const float median = *mid;
+    for (float& g : gap) {
+        if (g > 3.0F * median) g = median;  // an isolated return: fall back to the median
+    }
+    return median;
+}
+
+}  // namespace undergrowth::scan

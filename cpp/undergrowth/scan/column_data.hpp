@@ -1,0 +1,111 @@
+// One column during analysis: its points sorted by s and what every stage found out about them.
+// Internal to the scan stage; the public result is ScanResult.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "undergrowth/core/config.hpp"
+#include "undergrowth/core/types.hpp"
+#include "undergrowth/scan/ground.hpp"
+#include "undergrowth/scan/scan_result.hpp"
+
+namespace undergrowth::scan {
+
+/// The configuration as the stages use it: derived once, in the units of the hot loops.
+struct AnalysisParams {
+    ClassBands bands;
+    RepresentativeSearch search;
+    float tan_climb = 1.0F;
+    float tan_descent = 1.0F;
+    float max_step = 0.3F;          ///< [m]
+    float negative_length = 0.4F;   ///< [m] half the wheel diameter (paper Sec. V-C: d_neg)
+    float clearance = 0.3F;         ///< [m]
+    float bumper_top = 0.6F;        ///< [m]
+    float vehicle_height = 2.0F;    ///< [m]
+    float max_range = 20.0F;        ///< [m]
+    float window_length = 2.4F;     ///< [m] roughness window: one vehicle length
+    float window_stride = 1.2F;     ///< [m]
+    float ledge_length = 2.4F;      ///< [m]
+    float tan_step_face = 1.73F;    ///< steepness of a step's face
+    float beam_spacing = 0.0F;      ///< [rad] 0: estimate per column
+    float shadow_tolerance = 1.0F;  ///< [beam gaps]
+    float flexible_share = 0.5F;
+    float eps_min = 0.2F;  ///< [m]
+    float eps_per_metre = 0.02F;
+    float eps_beams = 2.5F;
+    int min_points = 2;
+    float roughness_ref = 0.1F;  ///< [m]
+
+    static AnalysisParams From(const Config& c);
+};
+
+/// Flags the stages set on points (bit set).
+enum PointFlag : std::uint8_t {
+    kFlagSolid = 1U << 0U,     ///< V-B: its shadow proves a solid taller than the clearance.
+    kFlagCompact = 1U << 1U,   ///< V-B: complete but short shadow: a small solid.
+    kFlagFlexible = 1U << 2U,  ///< V-B: beams reached the ground inside its would-be shadow.
+    kFlagNegative = 1U << 3U,  ///< V-C: part of a negative obstacle.
+    kFlagStep = 1U << 4U,      ///< V-C: face of a step beyond the climbing capability.
+    kFlagOccluder = 1U << 5U,  ///< V-C: was surface on top of an object with a shadow behind.
+};
+
+/// One column, sorted ascending by s.
+struct ColumnData {
+    float sensor_z = 0.0F;      ///< [m] sensor height, gravity-aligned vehicle frame.
+    float beam_spacing = 0.0F;  ///< [rad] elevation step between neighbouring beams.
+
+    std::vector<PlanePoint> p;
+    std::vector<float> height;  ///< [m] over the surface; NaN where unknown.
+    std::vector<PointClass> cls;
+    std::vector<std::uint8_t> flags;
+    std::vector<float> roughness;  ///< [m^2] variance of the window(s) over a ground point.
+    std::vector<std::int32_t> cluster;
+    std::vector<Obstacle> obstacle;
+    std::vector<float> rating;
+    GroundProfile profile;
+    std::vector<RoughnessWindow> windows;
+    std::vector<float> scratch;         ///< reused by stages
+    std::vector<float> beam_elevation;  ///< [rad] distinct return elevations, ascending
+    std::vector<float> beam_gap;        ///< [rad] local spacing at each of them
+
+    std::size_t size() const { return p.size(); }
+    /// Sizes the per-point vectors for p.size() points and clears their contents.
+    void ResetPerPoint();
+    /// Recomputes height and class of every point from the profile (flags stay).
+    void Classify(const ClassBands& bands);
+
+    /// Elevation angle [rad] of point i seen from the sensor (0: horizontal, negative: down).
+    float Elevation(std::size_t i) const;
+    /// [m] sensor height over the surface at s; NaN where the surface is unknown.
+    float SensorHeightOver(float s, float extrapolation) const;
+    /// [m] gap that neighbouring beams leave on level bare ground at distance s with the
+    /// sensor `h` [m] above it: h / tan(atan(h / s) - beam_spacing) - s. Infinite when the
+    /// next beam no longer reaches the ground.
+    float BareGap(float s, float h) const;
+    /// [m] the same gap before s: s - h / tan(atan(h / s) + beam_spacing).
+    float BareGapBefore(float s, float h) const;
+    /// [rad] the beams' spacing near elevation e: from the column's own returns when it was
+    /// estimated (HDL-64 columns mix 1/3 and 1/2 degree), else the configured beam_spacing.
+    float SpacingAt(float elevation) const;
+    /// True when the ground around ground-level point i, from `before` [m] behind it to `after`
+    /// [m] ahead (and up to the nearest returns beyond), was seen as densely as bare ground
+    /// allows: no gap between neighbouring ground-level returns exceeds `beams` bare-ground beam
+    /// gaps plus `slack` [m]. A surface riding on opaque grass tops fails this.
+    bool SurfaceSeen(std::size_t i, float before, float after, float beams, float slack) const;
+    bool IsGroundLevel(std::size_t i) const {
+        return cls[i] == PointClass::kGround || cls[i] == PointClass::kBeneathGround;
+    }
+    bool IsAbove(std::size_t i) const {
+        return cls[i] == PointClass::kNearGround || cls[i] == PointClass::kFarGround ||
+               cls[i] == PointClass::kSky;
+    }
+};
+
+/// Median elevation step between the column's returns [rad], ignoring near-equal elevations
+/// (several firings of one beam in an azimuth bin); `fallback` when fewer than 3 steps exist.
+/// Also fills the column's table of local spacings (see SpacingAt).
+float EstimateBeamSpacing(ColumnData* col, float fallback);
+
+}  // namespace undergrowth::scan

@@ -1,0 +1,206 @@
+#include "undergrowth/scan/terrain.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace undergrowth::scan {
+namespace {
+
+struct Line {
+    float a = 0.0F;  // z at s = 0
+    float b = 0.0F;  // rise over run
+};
+
+// Least-squares line through nodes [first, last); requires last - first >= 2.
+Line Fit(const std::vector<PlanePoint>& nodes, std::size_t first, std::size_t last) {
+    double ms = 0.0;
+    double mz = 0.0;
+    const double n = static_cast<double>(last - first);
+    for (std::size_t k = first; k < last; ++k) {
+        ms += nodes[k].s;
+        mz += nodes[k].z;
+    }
+    ms /= n;
+    mz /= n;
+    double sss = 0.0;
+    double ssz = 0.0;
+    for (std::size_t k = first; k < last; ++k) {
+        sss += (nodes[k].s - ms) * (nodes[k].s - ms);
+        ssz += (nodes[k].s - ms) * (nodes[k].z - mz);
+    }
+    const double b = sss > 0.0 ? ssz / sss : 0.0;
+    return {static_cast<float>(mz - b * ms), static_cast<float>(b)};
+}
+
+void FlagBeneathRegions(ColumnData* col, const AnalysisParams& a) {
+    const std::size_t n = col->size();
+    std::size_t i = 0;
+    while (i < n) {
+        if (col->cls[i] != PointClass::kBeneathGround) {
+            ++i;
+            continue;
+        }
+        std::size_t last = i;  // last beneath point of the region
+        std::size_t j = i + 1;
+        for (; j < n && col->cls[j] != PointClass::kGround; ++j) {
+            if (col->cls[j] == PointClass::kBeneathGround) last = j;
+        }
+        if (col->p[last].s - col->p[i].s > a.negative_length) {
+            for (std::size_t m = i; m <= last; ++m) {
+                if (col->cls[m] == PointClass::kBeneathGround) col->flags[m] |= kFlagNegative;
+            }
+        }
+        i = j;
+    }
+}
+
+void FlagSteepDescents(ColumnData* col, const AnalysisParams& a) {
+    const auto& nodes = col->profile.Nodes();
+    std::size_t i = 0;
+    for (std::size_t k = 0; k + 1 < nodes.size(); ++k) {
+        const float run = nodes[k + 1].s - nodes[k].s;
+        while (i < col->size() && col->p[i].s < nodes[k].s) ++i;
+        if (!(nodes[k].z - nodes[k + 1].z > a.tan_descent * run)) continue;
+        for (std::size_t m = i; m < col->size() && col->p[m].s <= nodes[k + 1].s; ++m) {
+            if (col->IsGroundLevel(m)) col->flags[m] |= kFlagNegative;
+        }
+    }
+}
+
+// The surface just before s_edge: a regression line over the nodes within one vehicle length,
+// and the spread [m] of the ground returns about it.
+struct Approach {
+    Line line;
+    float spread = 0.0F;
+};
+
+Approach ApproachTo(const ColumnData& col, std::size_t edge, const AnalysisParams& a) {
+    const auto& nodes = col.profile.Nodes();
+    const float s1 = col.p[edge].s;
+    const float s0 = s1 - a.window_length;
+    std::size_t first = 0;
+    while (first < nodes.size() && nodes[first].s < s0) ++first;
+    std::size_t last = first;
+    while (last < nodes.size() && nodes[last].s <= s1) ++last;
+    Approach out;
+    out.line = last - first >= 2 ? Fit(nodes, first, last) : Line{col.p[edge].z, 0.0F};
+    double sum = 0.0;
+    std::size_t count = 0;
+    for (std::size_t i = edge + 1; i-- > 0 && col.p[i].s >= s0;) {
+        if (col.cls[i] != PointClass::kGround) continue;
+        const double r = col.p[i].z - (out.line.a + out.line.b * col.p[i].s);
+        sum += r * r;
+        ++count;
+    }
+    out.spread = count > 1 ? static_cast<float>(std::sqrt(sum / count)) : 0.0F;
+    return out;
+}
+
+// An edge needs ground seen before it: another ground-level return within a vehicle length,
+// or, for the column's first return, a height level with the wheels (gr_0). The first return
+// of a multi-beam column often lies on grass tops half a metre up.
+bool HasApproach(const ColumnData& col, std::size_t edge, const AnalysisParams& a) {
+    for (std::size_t i = edge; i-- > 0 && col.p[i].s >= col.p[edge].s - a.window_length;) {
+        if (col.IsGroundLevel(i)) return true;
+    }
+    const PlanePoint gr0 = col.profile.Nodes().front();
+    return std::abs(col.p[edge].z - gr0.z) <= a.bands.ground_band;
+}
+
+void FlagHoles(ColumnData* col, const AnalysisParams& a) {
+    const std::size_t n = col->size();
+    std::ptrdiff_t prev = -1;  // previous ground-level point
+    bool above_between = false;
+    for (std::size_t b = 0; b < n; ++b) {
+        if (col->IsAbove(b)) above_between = true;
+        if (!col->IsGroundLevel(b)) continue;
+        if (prev >= 0 && !above_between) {
+            const auto e = static_cast<std::size_t>(prev);
+            const PlanePoint edge = col->p[e];
+            const PlanePoint far = col->p[b];
+            const float expected = col->BareGap(edge.s, col->sensor_z - edge.z);
+            // The return behind the gap must come from a higher beam than the edge's: that beam
+            // passed over the edge and went down. A lower beam went through the edge instead
+            // (grass tops seen as surface, penetrated by the beams beneath).
+            const float e_edge = col->Elevation(e);
+            const bool over_edge = col->Elevation(b) > e_edge + 0.5F * col->SpacingAt(e_edge);
+            if (far.s - edge.s - expected > a.negative_length && over_edge &&
+                HasApproach(*col, e, a) &&
+                col->SurfaceSeen(e, 0.5F * a.window_length, 0.0F, 1.0F + a.shadow_tolerance,
+                                 static_cast<float>(a.search.d_min))) {
+                const Approach ap = ApproachTo(*col, e, a);
+                // Deeper than the roughness of the approach (one vehicle length): a surface
+                // riding on grass tops is rough, a road to a ditch is smooth.
+                const float margin = a.bands.ground_band + 2.0F * ap.spread;
+                // Never above the edge: a surface riding on grass tops extrapolates badly.
+                auto level = [&ap, &edge](float s) {
+                    return std::min(edge.z, ap.line.a + ap.line.b * s);
+                };
+                if (far.z < level(far.s) - margin) {
+                    col->flags[e] |= kFlagNegative;
+                    // The far wall and rim: everything below the approach level just behind.
+                    for (std::size_t m = b; m < n && col->p[m].s <= far.s + a.negative_length;
+                         ++m) {
+                        if (col->cls[m] != PointClass::kSky &&
+                            col->p[m].z < level(col->p[m].s) + a.bands.ground_band) {
+                            col->flags[m] |= kFlagNegative;
+                        }
+                    }
+                }
+            }
+        }
+        prev = static_cast<std::ptrdiff_t>(b);
+        above_between = false;
+    }
+}
+
+}  // namespace
+
+void ComputeRoughness(ColumnData* col, const AnalysisParams& a, std::int32_t column) {
+    const auto& nodes = col->profile.Nodes();
+    if (nodes.size() < 2) return;
+    const float start = nodes.front().s;
+    const float stop = nodes.back().s;
+    std::size_t first_node = 0;
+    std::size_t first_point = 0;
+    for (float w0 = start;; w0 += a.window_stride) {
+        const float w1 = w0 + a.window_length;
+        while (first_node < nodes.size() && nodes[first_node].s < w0) ++first_node;
+        std::size_t last_node = first_node;
+        while (last_node < nodes.size() && nodes[last_node].s <= w1) ++last_node;
+        while (first_point < col->size() && col->p[first_point].s < w0) ++first_point;
+        if (last_node - first_node >= 2) {
+            const Line line = Fit(nodes, first_node, last_node);
+            double sum = 0.0;
+            std::size_t count = 0;
+            for (std::size_t i = first_point; i < col->size() && col->p[i].s <= w1; ++i) {
+                if (col->cls[i] != PointClass::kGround) continue;
+                const double r = col->p[i].z - (line.a + line.b * col->p[i].s);
+                sum += r * r;
+                ++count;
+            }
+            const float variance = count > 0 ? static_cast<float>(sum / count) : 0.0F;
+            for (std::size_t i = first_point; i < col->size() && col->p[i].s <= w1; ++i) {
+                if (col->cls[i] == PointClass::kGround) {
+                    col->roughness[i] = std::max(col->roughness[i], variance);
+                }
+            }
+            RoughnessWindow w;
+            w.column = column;
+            w.s_begin = w0;
+            w.s_end = std::min(w1, stop);
+            w.slope = std::atan(line.b);
+            w.variance = variance;
+            col->windows.push_back(w);
+        }
+        if (w1 >= stop || !(a.window_stride > 0.0F)) break;
+    }
+}
+
+void FindNegativeObstacles(ColumnData* col, const AnalysisParams& a) {
+    FlagBeneathRegions(col, a);
+    FlagSteepDescents(col, a);
+    FlagHoles(col, a);
+}
+
+}  // namespace undergrowth::scan
