@@ -13,7 +13,7 @@ from hypothesis.extra.numpy import arrays
 import undergrowth as ug
 from undergrowth.synthetic import synthetic_scan
 
-O = ug.Obstacle
+OB = ug.Obstacle
 SENSORS = ["lms291", "hdl64", "os1_64", "vlp16"]
 SEEDS = range(6)
 
@@ -39,8 +39,8 @@ def test_rock_is_tactile_not_vegetation(analyzer, beams):
             scan, res = run(analyzer, name, beams, seed)
             rock = scan.is_material("rock") & (scan.points[:, 2] > 0.15)
             assert rock.sum() >= 2
-            assert share(res.obstacle[rock], {O.TACTILE}) >= 0.9, (name, seed)
-            assert not np.any(res.obstacle[rock] == O.VEGETATION)
+            assert share(res.obstacle[rock], {OB.TACTILE}) >= 0.9, (name, seed)
+            assert not np.any(res.obstacle[rock] == OB.VEGETATION)
             assert not res.critical[scan.is_material("terrain")].any()
 
 
@@ -52,8 +52,8 @@ def test_penetrable_grass_is_vegetation_and_never_critical(analyzer, beams):
         scan, res = run(analyzer, "grass", beams, seed)
         grass = scan.is_material("grass")
         assert not res.critical[grass | scan.is_material("terrain")].any(), seed
-        obstacles = res.obstacle[grass][res.obstacle[grass] != O.NONE]
-        veg += int(np.sum(obstacles == O.VEGETATION))
+        obstacles = res.obstacle[grass][res.obstacle[grass] != OB.NONE]
+        veg += int(np.sum(obstacles == OB.VEGETATION))
         judged += len(obstacles)
         terrain = scan.is_material("terrain") & (scan.s > 2.0) & (scan.s < 14.0)
         assert np.all(res.label[terrain] == ug.PointClass.GROUND)  # ground found beneath
@@ -66,8 +66,8 @@ def test_trunk_under_a_canopy_is_insurmountable(analyzer, beams):
     for seed in SEEDS:
         scan, res = run(analyzer, "tree", beams, seed)
         trunk = scan.is_material("wood") & (scan.points[:, 2] > 0.35) & (scan.points[:, 2] < 1.9)
-        assert share(res.obstacle[trunk], {O.INSURMOUNTABLE}) >= 0.9
-        assert np.all(res.rating[trunk & (res.obstacle == O.INSURMOUNTABLE)] == 1.0)
+        assert share(res.obstacle[trunk], {OB.INSURMOUNTABLE}) >= 0.9
+        assert np.all(res.rating[trunk & (res.obstacle == OB.INSURMOUNTABLE)] == 1.0)
         canopy = scan.is_material("canopy")
         assert not res.critical[canopy].any()
 
@@ -77,7 +77,7 @@ def test_branch_at_one_metre_overhangs(analyzer, beams):
     for seed in SEEDS:
         scan, res = run(analyzer, "branch", beams, seed)
         branch = scan.is_material("branch")
-        assert np.all(res.obstacle[branch] == O.OVERHANGING)
+        assert np.all(res.obstacle[branch] == OB.OVERHANGING)
         assert np.all(res.critical[branch])
         assert not res.critical[~branch].any()
 
@@ -88,9 +88,9 @@ def test_branch_above_the_robot_is_not_critical(analyzer, beams):
     assert not res.critical.any()
     branch = scan.is_material("branch")
     # A lone return (a VLP-16 beam on a 10 cm branch) is DBSCAN noise: no obstacle at all.
-    assert np.all(np.isin(res.obstacle[branch], [O.HARMLESS_OVERHANG, O.NONE]))
+    assert np.all(np.isin(res.obstacle[branch], [OB.HARMLESS_OVERHANG, OB.NONE]))
     if beams != "vlp16":
-        assert np.all(res.obstacle[branch] == O.HARMLESS_OVERHANG)
+        assert np.all(res.obstacle[branch] == OB.HARMLESS_OVERHANG)
 
 
 @pytest.mark.parametrize("beams", SENSORS)
@@ -98,7 +98,7 @@ def test_ditch_is_negative_and_critical(analyzer, beams):
     scan, res = run(analyzer, "ditch", beams)
     wall = (scan.s > 7.1) & (scan.s < 7.3) & (scan.points[:, 2] < -0.05)
     assert wall.sum() >= 1
-    assert np.all(res.obstacle[wall] == O.NEGATIVE)
+    assert np.all(res.obstacle[wall] == OB.NEGATIVE)
     assert np.all(res.critical[wall])
     assert not res.critical[(scan.s < 5.0) | (scan.s > 8.0)].any()
 
@@ -107,7 +107,7 @@ def test_ditch_is_negative_and_critical(analyzer, beams):
 def test_seventy_degree_wall_is_critical(analyzer, beams):
     scan, res = run(analyzer, "wall", beams)
     wall = scan.is_material("wall") & (scan.points[:, 2] > 0.35) & (scan.points[:, 2] < 1.9)
-    assert share(res.obstacle[wall], {O.INSURMOUNTABLE}) >= 0.9
+    assert share(res.obstacle[wall], {OB.INSURMOUNTABLE}) >= 0.9
     assert res.critical[wall].mean() >= 0.9
 
 
@@ -116,7 +116,7 @@ def test_ledge_is_a_step(analyzer, beams):
     scan, res = run(analyzer, "ledge", beams)
     face = (np.abs(scan.s - 6.0) < 0.05) & (scan.points[:, 2] > 0.15)
     assert face.sum() >= 1
-    assert np.all(res.obstacle[face] == O.STEP)
+    assert np.all(res.obstacle[face] == OB.STEP)
     assert not res.critical[scan.s > 6.6].any()  # the raised ground beyond is ground
 
 
@@ -143,11 +143,11 @@ def test_ramp_window_slope(analyzer):
 
 def test_clusters_group_one_object(analyzer):
     scan, res = run(analyzer, "tree")
-    trunk = scan.is_material("wood") & (res.obstacle == O.INSURMOUNTABLE)
+    trunk = scan.is_material("wood") & (res.obstacle == OB.INSURMOUNTABLE)
     assert len(np.unique(res.cluster[trunk])) == 1
     assert np.all(res.cluster[res.label == ug.PointClass.GROUND] == -1)
     scan, res = run(analyzer, "rock")
-    rock = scan.is_material("rock") & (res.obstacle == O.TACTILE)
+    rock = scan.is_material("rock") & (res.obstacle == OB.TACTILE)
     assert len(np.unique(res.cluster[rock])) == 1 and res.cluster[rock][0] >= 0
 
 
@@ -155,11 +155,11 @@ def test_rating_bands(analyzer):
     for name in ("rock", "grass", "tree", "ditch", "flat"):
         _, res = run(analyzer, name)
         assert np.all(res.rating[res.critical] == 1.0)
-        tactile = res.obstacle == O.TACTILE
+        tactile = res.obstacle == OB.TACTILE
         assert np.all((res.rating[tactile] >= 0.5) & (res.rating[tactile] < 1.0))
-        veg = res.obstacle == O.VEGETATION
+        veg = res.obstacle == OB.VEGETATION
         assert np.all((res.rating[veg] > 0.0) & (res.rating[veg] < 0.5))
-        harmless = np.isin(res.obstacle, [O.HARMLESS_OVERHANG])
+        harmless = np.isin(res.obstacle, [OB.HARMLESS_OVERHANG])
         assert np.all(res.rating[harmless] == 0.0)
 
 
@@ -170,7 +170,7 @@ def test_bumper_height_decides_between_tactile_and_overhanging():
     res = ug.ScanAnalyzer(cfg).analyze_scan(scan.points, scan.sensor)
     branch = scan.is_material("branch")
     assert not res.critical[branch].any()
-    assert np.all(np.isin(res.obstacle[branch], [O.TACTILE, O.VEGETATION]))
+    assert np.all(np.isin(res.obstacle[branch], [OB.TACTILE, OB.VEGETATION]))
 
 
 def test_beam_spacing_can_be_given(analyzer):
@@ -197,11 +197,11 @@ def test_random_scans_keep_the_verdict_consistent(points):
         assert np.all((res.rating >= 0.0) & (res.rating <= 1.0))
         assert np.all(res.rating[res.critical] == 1.0)
         unknown = res.label == ug.PointClass.UNKNOWN
-        assert np.all(res.obstacle[unknown] == O.NONE)
+        assert np.all(res.obstacle[unknown] == OB.NONE)
         sky = res.label == ug.PointClass.SKY
         assert not res.critical[sky].any()
         clustered = res.cluster >= 0
-        assert np.all(res.obstacle[clustered] != O.NONE) or not clustered.any()
+        assert np.all(res.obstacle[clustered] != OB.NONE) or not clustered.any()
 
 
 # Measured over 500 seeds (python bench/rates.py): scans of 0.6 m grass with any critical
