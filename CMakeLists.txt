@@ -35,6 +35,8 @@ add_subdirectory(cpp)
 if(UNDERGROWTH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(cpp/undergrowth/tests)
+  add_executable(bench_scan_core bench/bench_scan_core.cpp)
+  target_link_libraries(bench_scan_core PRIVATE undergrowth_scan)
 endif()
 
 if(UNDERGROWTH_BUILD_PYTHON)

@@ -9,7 +9,7 @@ BUILD  := build/dev
 STAMP  := $(VENV)/.installed
 DEMO_OUT ?= results/demo
 
-CPP_SOURCES := $(shell find cpp python/bindings -name '*.cpp' -o -name '*.hpp' 2>/dev/null)
+CPP_SOURCES := $(shell find cpp python/bindings bench -name '*.cpp' -o -name '*.hpp' 2>/dev/null)
 PY_SOURCES  := python tests bench docs
 
 .PHONY: all demo test install test-cpp test-python lint format bench clean

@@ -9,6 +9,8 @@ add_library(undergrowth_scan STATIC
   scan/clustering.cpp
   scan/column.cpp
   scan/column_data.cpp
+  scan/dbscan.cpp
+  scan/rating.cpp
   scan/ground.cpp
   scan/surface.cpp
   scan/terrain.cpp

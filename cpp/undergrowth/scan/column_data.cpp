@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "undergrowth/core/fast_math.hpp"
+
 namespace undergrowth::scan {
 
 AnalysisParams AnalysisParams::From(const Config& c) {
@@ -48,6 +50,8 @@ void ColumnData::ResetPerPoint() {
     obstacle.assign(n, Obstacle::kNone);
     rating.assign(n, 0.0F);
     windows.clear();
+    elevation.resize(n);
+    for (std::size_t i = 0; i < n; ++i) elevation[i] = FastAtan2(p[i].z - sensor_z, p[i].s);
 }
 
 void ColumnData::Classify(const ClassBands& bands) {
@@ -59,8 +63,6 @@ void ColumnData::Classify(const ClassBands& bands) {
         cls[static_cast<std::size_t>(k)] = PointClass::kGround;
     }
 }
-
-float ColumnData::Elevation(std::size_t i) const { return std::atan2(p[i].z - sensor_z, p[i].s); }
 
 float ColumnData::SensorHeightOver(float s, float extrapolation) const {
     return sensor_z - profile.HeightAt(s, extrapolation);
@@ -77,21 +79,29 @@ float ColumnData::SpacingAt(float elevation) const {
     return beam_gap[k];
 }
 
+namespace {
+// tan of a small angle [rad] (a beam spacing, at most a few degrees), to 0.01 %.
+float TanSmall(float a) { return a * (1.0F + a * a * (1.0F / 3.0F)); }
+}  // namespace
+
+// With tan(depression) = h / s and t = tan(spacing), the next beam's depression has
+// tan = (h / s - t) / (1 + t h / s): it lands at h (s + h t) / (h - s t).
 float ColumnData::BareGap(float s, float h) const {
     const float inf = std::numeric_limits<float>::infinity();
     if (!(h > 0.05F)) return inf;
-    const float angle = std::atan2(h, std::max(s, 0.0F));
-    const float depression = angle - SpacingAt(-angle);
-    if (!(depression > 1e-4F)) return inf;
-    return std::max(0.0F, h / std::tan(depression) - s);
+    s = std::max(s, 0.0F);
+    const float t = TanSmall(SpacingAt(-FastAtan2(h, s)));
+    const float den = h - s * t;
+    if (!(den > 1e-6F)) return inf;
+    return std::max(0.0F, h * (s + h * t) / den - s);
 }
 
+// The previous beam lands at h (s - h t) / (h + s t).
 float ColumnData::BareGapBefore(float s, float h) const {
     if (!(h > 0.05F) || !(s > 0.0F)) return 0.0F;
-    const float angle = std::atan2(h, s);
-    const float depression = angle + SpacingAt(-angle);
-    if (depression >= 1.5707F) return s;
-    return std::max(0.0F, s - h / std::tan(depression));
+    const float t = TanSmall(SpacingAt(-FastAtan2(h, s)));
+    const float prev = h * (s - h * t) / (h + s * t);
+    return prev > 0.0F ? s - prev : s;
 }
 
 bool ColumnData::SurfaceSeen(std::size_t i, float before, float after, float beams,
@@ -121,8 +131,7 @@ float EstimateBeamSpacing(ColumnData* col, float fallback) {
     constexpr float kSameBeam = 0.02F * 3.14159265F / 180.0F;  // firings of one beam
     constexpr float kMaxGap = 5.0F * 3.14159265F / 180.0F;
     std::vector<float>& e = col->scratch;
-    e.resize(col->size());
-    for (std::size_t i = 0; i < col->size(); ++i) e[i] = col->Elevation(i);
+    e.assign(col->elevation.begin(), col->elevation.end());
     std::sort(e.begin(), e.end());
     // Distinct elevations (one per beam).
     std::vector<float>& beams = col->beam_elevation;

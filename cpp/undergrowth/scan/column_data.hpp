@@ -13,6 +13,12 @@
 
 namespace undergrowth::scan {
 
+/// A clustering neighbourhood: an ellipse in (s, z), see RadiusOf (dbscan.hpp).
+struct Radius {
+    float eps = 0.0F;  ///< [m] across the column
+    float s = 0.0F;    ///< [m] along the column
+};
+
 /// The configuration as the stages use it: derived once, in the units of the hot loops.
 struct AnalysisParams {
     ClassBands bands;
@@ -57,7 +63,8 @@ struct ColumnData {
     float beam_spacing = 0.0F;  ///< [rad] elevation step between neighbouring beams.
 
     std::vector<PlanePoint> p;
-    std::vector<float> height;  ///< [m] over the surface; NaN where unknown.
+    std::vector<float> elevation;  ///< [rad] of each point seen from the sensor (0: level).
+    std::vector<float> height;     ///< [m] over the surface; NaN where unknown.
     std::vector<PointClass> cls;
     std::vector<std::uint8_t> flags;
     std::vector<float> roughness;  ///< [m^2] variance of the window(s) over a ground point.
@@ -66,18 +73,24 @@ struct ColumnData {
     std::vector<float> rating;
     GroundProfile profile;
     std::vector<RoughnessWindow> windows;
-    std::vector<float> scratch;         ///< reused by stages
-    std::vector<float> beam_elevation;  ///< [rad] distinct return elevations, ascending
-    std::vector<float> beam_gap;        ///< [rad] local spacing at each of them
+    std::vector<float> scratch;                ///< reused by stages
+    std::vector<float> beam_elevation;         ///< [rad] distinct return elevations, ascending
+    std::vector<float> beam_gap;               ///< [rad] local spacing at each of them
+    std::vector<std::uint32_t> index_scratch;  ///< reused by stages
+    std::vector<std::uint32_t> queue_scratch;
+    std::vector<std::uint32_t> neighbour_scratch;
+    std::vector<std::uint8_t> byte_scratch;
+    std::vector<Radius> radius;  ///< per point, set by RangeDbscan
 
     std::size_t size() const { return p.size(); }
-    /// Sizes the per-point vectors for p.size() points and clears their contents.
+    /// Sizes the per-point vectors for p.size() points, clears their contents and computes the
+    /// elevations (sensor_z must be set).
     void ResetPerPoint();
     /// Recomputes height and class of every point from the profile (flags stay).
     void Classify(const ClassBands& bands);
 
     /// Elevation angle [rad] of point i seen from the sensor (0: horizontal, negative: down).
-    float Elevation(std::size_t i) const;
+    float Elevation(std::size_t i) const { return elevation[i]; }
     /// [m] sensor height over the surface at s; NaN where the surface is unknown.
     float SensorHeightOver(float s, float extrapolation) const;
     /// [m] gap that neighbouring beams leave on level bare ground at distance s with the

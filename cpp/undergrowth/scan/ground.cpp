@@ -175,10 +175,22 @@ float GroundProfile::HeightAt(float s, float extrapolation) const {
 
 void ClassifyColumn(const PlanePoint* points, std::size_t n, const GroundProfile& profile,
                     const ClassBands& bands, float* ground_distance, PointClass* label) {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const auto& nodes = profile.Nodes();
+    std::size_t k = 0;  // the segment [k, k + 1] of the sweep; points are sorted by s
     for (std::size_t i = 0; i < n; ++i) {
-        const float zg = profile.HeightAt(points[i].s, bands.extrapolation);
+        const float s = points[i].s;
+        float zg = nan;
+        if (nodes.size() >= 2 && s >= nodes.front().s && s <= nodes.back().s) {
+            while (k + 2 < nodes.size() && nodes[k + 1].s < s) ++k;
+            const PlanePoint& a = nodes[k];
+            const PlanePoint& b = nodes[k + 1];
+            zg = s == b.s ? b.z : a.z + (b.z - a.z) * ((s - a.s) / (b.s - a.s));
+        } else {
+            zg = profile.HeightAt(s, bands.extrapolation);  // the extensions at either end
+        }
         if (std::isnan(zg)) {
-            ground_distance[i] = std::numeric_limits<float>::quiet_NaN();
+            ground_distance[i] = nan;
             label[i] = PointClass::kUnknown;
             continue;
         }

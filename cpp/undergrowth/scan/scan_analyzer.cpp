@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "undergrowth/core/fast_math.hpp"
 #include "undergrowth/scan/clustering.hpp"
 #include "undergrowth/scan/surface.hpp"
 #include "undergrowth/scan/terrain.hpp"
@@ -109,7 +110,8 @@ void ScanAnalyzer::Gather(const PointsView& points, const Vec3& sensor, const Co
         if (columns != nullptr) {
             key = columns->At(i);
         } else if (!single_column) {
-            const double a = (std::atan2(dy, dx) + kPi) * bin_scale;
+            const double a =
+                (FastAtan2(static_cast<float>(dy), static_cast<float>(dx)) + kPi) * bin_scale;
             key = std::min(azimuth_bins_ - 1, std::max(0, static_cast<std::int32_t>(a)));
         }
         gathered_.push_back({static_cast<float>(dx), static_cast<float>(dy), static_cast<float>(z),

@@ -7,8 +7,9 @@
 namespace undergrowth::scan {
 namespace {
 
-// 1. Inserts reachable beneath-ground returns as nodes, in ascending s.
-void LowerRepair(ColumnData* col, const AnalysisParams& a) {
+// 1. Inserts reachable beneath-ground returns as nodes, in ascending s; true if any.
+bool LowerRepair(ColumnData* col, const AnalysisParams& a) {
+    bool inserted = false;
     GroundProfile& g = col->profile;
     for (std::size_t i = 0; i < col->size(); ++i) {
         if (col->cls[i] != PointClass::kBeneathGround || g.size() < 2) continue;
@@ -23,9 +24,10 @@ void LowerRepair(ColumnData* col, const AnalysisParams& a) {
         if (!(q.s > lo.s && q.s < hi.s)) continue;
         if (std::abs(q.z - lo.z) < a.tan_climb * (q.s - lo.s) &&
             std::abs(hi.z - q.z) < a.tan_climb * (hi.s - q.s)) {
-            g.Insert(q, static_cast<std::int32_t>(i));
+            inserted |= g.Insert(q, static_cast<std::int32_t>(i));
         }
     }
+    return inserted;
 }
 
 // True when no return lies on the ground between nodes k and k + 1 and the gap is longer than
@@ -161,8 +163,7 @@ void MarkSteps(ColumnData* col, const AnalysisParams& a) {
 }
 
 void RefineSurface(ColumnData* col, const AnalysisParams& a) {
-    LowerRepair(col, a);
-    col->Classify(a.bands);
+    if (LowerRepair(col, a)) col->Classify(a.bands);
     if (RemoveObjects(col, a)) col->Classify(a.bands);
 }
 

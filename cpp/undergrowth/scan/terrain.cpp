@@ -107,6 +107,25 @@ bool HasApproach(const ColumnData& col, std::size_t edge, const AnalysisParams& 
     return std::abs(col.p[edge].z - gr0.z) <= a.bands.ground_band;
 }
 
+// True when the returns behind the gap lie on a floor: level within the ground band over at
+// least half of d_neg, and no deeper below the approach than the wheels step down. Then the
+// gap hid only the flank of a shallow dip the robot drives through, not a hole's floor.
+template <class Level>
+bool ShallowFloor(const ColumnData& col, std::size_t b, Level level, const AnalysisParams& a) {
+    const PlanePoint far = col.p[b];
+    float z_lo = far.z;
+    float z_hi = far.z;
+    float s_end = far.s;
+    for (std::size_t m = b + 1; m < col.size() && col.p[m].s <= far.s + a.negative_length; ++m) {
+        if (!col.IsGroundLevel(m)) continue;
+        z_lo = std::min(z_lo, col.p[m].z);
+        z_hi = std::max(z_hi, col.p[m].z);
+        s_end = col.p[m].s;
+    }
+    return s_end - far.s >= 0.5F * a.negative_length && z_hi - z_lo <= a.bands.ground_band &&
+           level(far.s) - z_lo <= a.max_step;
+}
+
 void FlagHoles(ColumnData* col, const AnalysisParams& a) {
     const std::size_t n = col->size();
     std::ptrdiff_t prev = -1;  // previous ground-level point
@@ -136,7 +155,7 @@ void FlagHoles(ColumnData* col, const AnalysisParams& a) {
                 auto level = [&ap, &edge](float s) {
                     return std::min(edge.z, ap.line.a + ap.line.b * s);
                 };
-                if (far.z < level(far.s) - margin) {
+                if (far.z < level(far.s) - margin && !ShallowFloor(*col, b, level, a)) {
                     col->flags[e] |= kFlagNegative;
                     // The far wall and rim: everything below the approach level just behind.
                     for (std::size_t m = b; m < n && col->p[m].s <= far.s + a.negative_length;

@@ -21,8 +21,10 @@ void ComputeRoughness(ColumnData* col, const AnalysisParams& a, std::int32_t col
 ///    longer than the bare-ground beam gap by more than d_neg, whose far side lies below the
 ///    surface continued from its near side (and never above the edge) and was hit by a higher
 ///    beam than the edge: the beams reached down into it, its floor is unseen, so it is treated
-///    as a hole. The approach must have been seen without shadows. Its near edge and its far
-///    wall, up to d_neg beyond the first return behind the gap, are flagged.
+///    as a hole. The approach must have been seen without shadows, and a floor seen right
+///    behind the gap, level and no deeper than vehicle.max_step, makes it a shallow dip instead.
+///    Its near edge and its far wall, up to d_neg beyond the first return behind the gap, are
+///    flagged.
 void FindNegativeObstacles(ColumnData* col, const AnalysisParams& a);
 
 }  // namespace undergrowth::scan

@@ -1,0 +1,19 @@
+// Range-adaptive DBSCAN over the above-ground points of one column (paper Sec. V-D).
+#pragma once
+
+#include "undergrowth/scan/column_data.hpp"
+
+namespace undergrowth::scan {
+
+/// Radius of point i: with r its range from the sensor,
+///   eps = max(cluster.eps_min + cluster.eps_per_metre * r, cluster.eps_beams * r * spacing).
+Radius RadiusOf(const ColumnData& col, std::size_t i, const AnalysisParams& a);
+
+/// DBSCAN (minPts = cluster.min_points) over the NEAR, FAR and SKY points of the column, with
+/// point i's neighbours those within its radius. Then returns of neighbouring beams on a level
+/// surface are linked even when farther apart along s, up to 1.2 bare-ground beam gaps (at most
+/// 3 eps): a rock's top seen at a grazing angle is sampled that sparsely. Writes col->cluster
+/// (-1 for noise and for points not clustered) and col->radius; returns the number of clusters.
+int RangeDbscan(ColumnData* col, const AnalysisParams& a);
+
+}  // namespace undergrowth::scan

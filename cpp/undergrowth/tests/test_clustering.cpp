@@ -1,0 +1,108 @@
+// Range-adaptive DBSCAN and the compatibility rules (paper Sec. V-D), and the rating.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "scene_helpers.hpp"
+#include "undergrowth/scan/dbscan.hpp"
+
+namespace undergrowth::testing {
+namespace {
+
+TEST(Clustering, TrunkUnderCanopyIsInsurmountable) {
+    Scene2D scene = FlatScene();
+    scene.Box(10.0, 10.5, 0.0, 8.0, 4);         // trunk at 10 m
+    scene.Volume(7.0, 13.5, 3.0, 7.0, 1.5, 5);  // canopy from 3 m up
+    for (const auto& beams : {Lms291Beams(), Hdl64Beams()}) {
+        const Seen seen = Look(scene, beams);
+        EXPECT_GE(seen.Share(4, Obstacle::kInsurmountable, 0.4, 1.9), 0.9);
+        EXPECT_EQ(seen.CriticalOf(5), 0);
+    }
+}
+
+TEST(Clustering, BranchAtBodyHeightOverhangsAndAboveTheRobotIsHarmless) {
+    Scene2D low = FlatScene();
+    low.Box(6.0, 6.12, 1.15, 0.12, 6);  // branch crossing at 1.2 m
+    const Seen a = Look(low, Lms291Beams());
+    EXPECT_EQ(a.Share(6, Obstacle::kOverhanging), 1.0);
+    EXPECT_GT(a.CriticalOf(6), 0);
+    Scene2D high = FlatScene();
+    high.Box(6.0, 6.12, 2.95, 0.12, 6);  // at 3 m, over the 2 m robot
+    const Seen b = Look(high, Lms291Beams());
+    EXPECT_EQ(b.Share(6, Obstacle::kHarmlessOverhang), 1.0);
+    EXPECT_EQ(b.CriticalOf(6), 0);
+}
+
+TEST(Clustering, SeventyFiveDegreeWallIsCritical) {
+    Scene2D scene = FlatScene();
+    const double t = std::tan(75.0 * 3.14159265358979 / 180.0);
+    scene.Add(8.0, 0.0, 8.0 + 4.0 / t, 4.0, 7);
+    const Seen seen = Look(scene, Lms291Beams());
+    EXPECT_GE(seen.Share(7, Obstacle::kInsurmountable, 0.4, 1.9), 0.9);
+}
+
+TEST(Clustering, RatingFollowsTheBands) {
+    Scene2D scene = FlatScene();
+    scene.Box(5.0, 5.3, 0.0, 0.4, 1);           // rock: tactile
+    scene.Volume(8.0, 12.0, 0.0, 0.4, 1.0, 2);  // grass: vegetation
+    scene.Box(14.0, 14.4, 0.0, 6.0, 4);         // trunk: critical
+    const Seen seen = Look(scene, Lms291Beams(), 3);
+    const auto& r = seen.result;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+        const auto o = static_cast<Obstacle>(r.obstacle[i]);
+        if (IsCritical(o)) EXPECT_EQ(r.rating[i], 1.0F);
+        if (o == Obstacle::kTactile) EXPECT_GE(r.rating[i], 0.5F);
+        if (o == Obstacle::kVegetation) EXPECT_LT(r.rating[i], 0.5F);
+        if (o == Obstacle::kNone) EXPECT_LT(r.rating[i], 0.5F);
+        EXPECT_EQ(r.critical[i] != 0, IsCritical(o));
+    }
+}
+
+TEST(Clustering, OneObjectIsOneClusterAndGroundIsNone) {
+    Scene2D scene = FlatScene();
+    scene.Box(6.0, 6.5, 0.0, 0.7, 1);
+    scene.Box(12.0, 12.4, 0.0, 5.0, 4);
+    const Seen seen = Look(scene, Lms291Beams());
+    std::set<std::int32_t> rock;
+    std::set<std::int32_t> trunk;
+    for (std::size_t i = 0; i < seen.beams.size(); ++i) {
+        const std::int32_t c = seen.result.cluster[i];
+        if (seen.beams[i].tag == 1 && seen.beams[i].z > 0.2) rock.insert(c);
+        if (seen.beams[i].tag == 4 && seen.beams[i].z > 0.2) trunk.insert(c);
+        if (seen.result.label[i] == static_cast<std::uint8_t>(PointClass::kGround) &&
+            seen.result.obstacle[i] == 0) {
+            EXPECT_EQ(c, -1);
+        }
+    }
+    ASSERT_EQ(rock.size(), 1U);
+    ASSERT_EQ(trunk.size(), 1U);
+    EXPECT_GE(*rock.begin(), 0);
+    EXPECT_NE(*rock.begin(), *trunk.begin());
+}
+
+TEST(Dbscan, RadiusGrowsWithRange) {
+    scan::ColumnData col;
+    col.sensor_z = 1.4F;
+    col.beam_spacing = 0.0087F;
+    col.p = {{2.0F, 1.0F}, {15.0F, 1.0F}};
+    col.ResetPerPoint();
+    const auto a = scan::AnalysisParams::From(Config());
+    EXPECT_LT(scan::RadiusOf(col, 0, a).eps, scan::RadiusOf(col, 1, a).eps);
+    EXPECT_NEAR(scan::RadiusOf(col, 1, a).eps, 0.2F + 0.02F * std::hypot(15.0F, 0.4F), 1e-4F);
+}
+
+TEST(Dbscan, LonePointIsNoiseAndPairsCluster) {
+    scan::ColumnData col;
+    col.sensor_z = 1.4F;
+    col.beam_spacing = 0.0087F;
+    col.p = {{3.0F, 0.5F}, {3.05F, 0.55F}, {6.0F, 0.5F}};
+    col.ResetPerPoint();
+    for (auto& c : col.cls) c = PointClass::kFarGround;
+    const auto a = scan::AnalysisParams::From(Config());
+    EXPECT_EQ(scan::RangeDbscan(&col, a), 1);
+    EXPECT_EQ(col.cluster[0], col.cluster[1]);
+    EXPECT_EQ(col.cluster[2], -1);
+}
+
+}  // namespace
+}  // namespace undergrowth::testing

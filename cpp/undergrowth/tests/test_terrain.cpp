@@ -1,0 +1,139 @@
+// Roughness, negative obstacles and steps (paper Sec. V-C).
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "scene_helpers.hpp"
+
+namespace undergrowth::testing {
+namespace {
+
+Scene2D Bumpy(double sigma, std::uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> z(0.0, sigma);
+    std::vector<std::pair<double, double>> nodes{{-3.0, 0.0}, {1.5, 0.0}};
+    for (double s = 1.8; s < 40.0; s += 0.3) nodes.push_back({s, z(rng)});
+    Scene2D scene;
+    scene.Terrain(nodes);
+    return scene;
+}
+
+double MeanVariance(const scan::ScanResult& r) {
+    double sum = 0.0;
+    for (const auto& w : r.roughness) sum += w.variance;
+    return r.roughness.empty() ? 0.0 : sum / static_cast<double>(r.roughness.size());
+}
+
+TEST(Terrain, RoughnessIsOrderedByTheBumpiness) {
+    const double smooth = MeanVariance(Look(FlatScene(), Lms291Beams()).result);
+    const double mild = MeanVariance(Look(Bumpy(0.03, 4), Lms291Beams()).result);
+    const double rough = MeanVariance(Look(Bumpy(0.08, 4), Lms291Beams()).result);
+    EXPECT_LT(smooth, 1e-8);
+    EXPECT_LT(smooth, mild);
+    EXPECT_LT(mild, rough);
+}
+
+TEST(Terrain, RoughnessWindowsSpanOneVehicleLengthAndOverlap) {
+    const auto r = Look(Bumpy(0.05, 2), Lms291Beams()).result;
+    ASSERT_GE(r.roughness.size(), 4U);
+    for (std::size_t k = 0; k < r.roughness.size(); ++k) {
+        EXPECT_LE(r.roughness[k].s_end - r.roughness[k].s_begin, 2.4F + 1e-5F);
+        if (k == 0) continue;
+        const float step = r.roughness[k].s_begin - r.roughness[k - 1].s_begin;
+        EXPECT_GT(step, 0.0F);
+        if (std::abs(step - 1.2F) < 1e-3F) {  // neighbouring windows overlap by half
+            EXPECT_NEAR(r.roughness[k - 1].s_end - r.roughness[k].s_begin, 1.2F, 1e-3F);
+        }
+    }
+}
+
+TEST(Terrain, WideDitchIsNegativeForLineAndMultiBeamScanners) {
+    Scene2D scene;  // 1.5 m wide, 0.8 m deep, at 8 m
+    scene.Terrain({{-3.0, 0.0}, {8.0, 0.0}, {8.0, -0.8}, {9.5, -0.8}, {9.5, 0.0}, {60.0, 0.0}});
+    for (const auto& beams : {Lms291Beams(), Hdl64Beams()}) {
+        const Seen seen = Look(scene, beams);
+        int wall = 0;
+        for (std::size_t i = 0; i < seen.beams.size(); ++i) {
+            const Beam& b = seen.beams[i];
+            if (b.s > 9.45 && b.s < 9.55 && b.z < -0.05) {
+                EXPECT_EQ(seen.result.obstacle[i], static_cast<std::uint8_t>(Obstacle::kNegative));
+                EXPECT_EQ(seen.result.critical[i], 1);
+                ++wall;
+            }
+            if (b.s < 7.0 || b.s > 10.5) EXPECT_EQ(seen.result.critical[i], 0) << b.s;
+        }
+        EXPECT_GE(wall, 1);
+    }
+}
+
+TEST(Terrain, VisibleFloorOfAShallowWideDipIsGround) {
+    Scene2D scene;  // 25 cm deep, 4 m wide, gentle flanks: drivable
+    scene.Terrain({{-3.0, 0.0}, {6.0, 0.0}, {7.0, -0.25}, {9.0, -0.25}, {10.0, 0.0}, {60.0, 0.0}});
+    const Seen seen = Look(scene, Lms291Beams());
+    for (std::size_t i = 0; i < seen.beams.size(); ++i) {
+        EXPECT_EQ(seen.result.critical[i], 0) << seen.beams[i].s;
+    }
+}
+
+TEST(Terrain, VisibleDescentSteeperThanTheLimitIsNegative) {
+    // 25 degrees down from 1.5 m to 3.5 m: steeper than the beams? No, the sensor sees it.
+    Scene2D scene;
+    const double drop = 2.0 * std::tan(25.0 * 3.14159265358979 / 180.0);
+    scene.Terrain({{-3.0, 0.0}, {1.5, 0.0}, {3.5, -drop}, {60.0, -drop}});
+    Config c;
+    c.vehicle.descent_limit_deg = 20.0;  // a robot that may only descend 20 degrees
+    const Seen strict = Look(scene, Lms291Beams(), 1, c);
+    int negative = 0;
+    for (std::size_t i = 0; i < strict.beams.size(); ++i) {
+        if (strict.beams[i].s > 1.7 && strict.beams[i].s < 3.3) {
+            negative += strict.result.obstacle[i] == static_cast<std::uint8_t>(Obstacle::kNegative);
+        }
+    }
+    EXPECT_GT(negative, 5);
+    const Seen ravon = Look(scene, Lms291Beams());  // RAVON descends 45 degrees
+    for (std::uint8_t o : ravon.result.obstacle) {
+        EXPECT_NE(o, static_cast<std::uint8_t>(Obstacle::kNegative));
+    }
+}
+
+TEST(Terrain, DropHiddenBehindAnEdgeIsTreatedAsAHole) {
+    // 31 degrees down 1.2 m: steeper than the beams, so the slope itself is never seen.
+    Scene2D scene;
+    scene.Terrain({{-3.0, 0.0}, {5.0, 0.0}, {7.0, -1.2}, {60.0, -1.2}});
+    const Seen seen = Look(scene, Lms291Beams());
+    int negative = 0;
+    for (std::uint8_t o : seen.result.obstacle) {
+        negative += o == static_cast<std::uint8_t>(Obstacle::kNegative);
+    }
+    EXPECT_GT(negative, 0);
+}
+
+TEST(Terrain, LedgeUpIsAStepAndTheGroundAboveIsGround) {
+    Scene2D scene;
+    scene.Terrain({{-3.0, 0.0}, {7.0, 0.0}, {7.0, 0.45}, {60.0, 0.45}});
+    for (const auto& beams : {Lms291Beams(), Hdl64Beams()}) {
+        const Seen seen = Look(scene, beams);
+        int step = 0;
+        for (std::size_t i = 0; i < seen.beams.size(); ++i) {
+            const Beam& b = seen.beams[i];
+            if (std::abs(b.s - 7.0) < 0.02 && b.z > 0.15 && b.z < 0.4) {
+                EXPECT_EQ(seen.result.obstacle[i], static_cast<std::uint8_t>(Obstacle::kStep));
+                ++step;
+            }
+            if (b.s > 7.6 && b.s < 19.0) {
+                EXPECT_EQ(seen.result.label[i], static_cast<std::uint8_t>(PointClass::kGround));
+            }
+        }
+        EXPECT_GE(step, 1);
+    }
+}
+
+TEST(Terrain, ClimbableStepIsNoStep) {
+    Scene2D scene;  // 0.2 m: below RAVON's 0.3 m max_step
+    scene.Terrain({{-3.0, 0.0}, {7.0, 0.0}, {7.0, 0.2}, {60.0, 0.2}});
+    const Seen seen = Look(scene, Lms291Beams());
+    for (std::uint8_t c : seen.result.critical) EXPECT_EQ(c, 0);
+}
+
+}  // namespace
+}  // namespace undergrowth::testing
