@@ -108,5 +108,7 @@ def test_demo_writes_pictures_and_a_summary(tmp_path):
     assert {"flat", "ramp", "rock", "ditch", "grass"} <= names
     for row in rows:
         assert (tmp_path / row["picture"]).stat().st_size > 1000
-    flat = next(row for row in rows if row["scan"] == "flat")
-    assert flat["terrain_labelled_ground"] == 1.0
+    assert all(row["found"] for row in rows), [r["scan"] for r in rows if not r["found"]]
+    assert (tmp_path / "gallery.png").stat().st_size > 10000
+    grass = next(row for row in rows if row["scan"] == "grass")
+    assert grass["critical_points"] == 0

@@ -205,7 +205,7 @@ def test_random_scans_keep_the_verdict_consistent(points):
 
 
 # Measured over 500 seeds (python bench/rates.py): scans of 0.6 m grass with any critical
-# point: LMS291 1.0 %, HDL-64 0.2 %, OS1-64 3.0 %, VLP-16 12.8 %. Where grass stops every beam
+# point: LMS291 0.8 %, HDL-64 0.0 %, OS1-64 2.8 %, VLP-16 12.8 %. Where grass stops every beam
 # of a sparse column, a single scan cannot tell its canopy from raised ground or a hole.
 GRASS_CRITICAL_RATE = {"lms291": 0.03, "hdl64": 0.03, "os1_64": 0.06, "vlp16": 0.2}
 

@@ -139,24 +139,21 @@ def demo(
 
     cfg = _load_config(config)
     rows = run_demo(output, cfg)
-    table = Table(title="undergrowth demo: built-in synthetic vertical scans (RAVON LMS291)")
-    for col in ("scan", "points", "ground", "near", "far", "sky", "beneath", "critical", "picture"):
-        table.add_column(col, justify="left" if col in ("scan", "picture") else "right")
+    table = Table(title="undergrowth demo: built-in vertical scans of RAVON's LMS291")
+    for col in ("scan", "points", "expected", "found", "critical", "picture"):
+        table.add_column(col, justify="right" if col in ("points", "critical") else "left")
     for r in rows:
-        c = r["classes"]
+        mark = "[green]yes[/]" if r["found"] else "[red]no[/]"
         table.add_row(
             r["scan"],
             str(r["points"]),
-            str(c["ground"]),
-            str(c["near_ground"]),
-            str(c["far_ground"]),
-            str(c["sky"]),
-            str(c["beneath_ground"]),
+            ", ".join(r["expected"]),
+            mark,
             str(r["critical_points"]),
             r["picture"],
         )
     console.print(table)
-    console.print(f"pictures and summary.json in {output}/")
+    console.print(f"pictures (gallery.png, scan_*.png) and summary.json in {output}/")
 
 
 if __name__ == "__main__":

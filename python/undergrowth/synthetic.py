@@ -189,6 +189,25 @@ def _scenes() -> dict[str, tuple[str, Scene2D]]:
     }
 
 
+#: What the analysis should find in each scene: (material, expected obstacle name) pairs;
+#: the demo and the tests check them. "critical-free" scenes must have no critical point.
+EXPECTED = {
+    "flat": [("terrain", "NONE")],
+    "rough": [("terrain", "NONE")],
+    "ramp": [("terrain", "NONE")],
+    "wall": [("wall", "INSURMOUNTABLE")],
+    "rock": [("rock", "TACTILE")],
+    "wide_rock": [("rock", "TACTILE")],
+    "ledge": [("terrain", "STEP")],
+    "ditch": [("terrain", "NEGATIVE")],
+    "grass": [("grass", "VEGETATION")],
+    "hidden_rock": [("grass", "VEGETATION")],
+    "tree": [("wood", "INSURMOUNTABLE"), ("canopy", "HARMLESS_OVERHANG")],
+    "branch": [("branch", "OVERHANGING")],
+    "high_branch": [("branch", "HARMLESS_OVERHANG")],
+}
+
+
 def scan_names() -> list[str]:
     """Names of the built-in synthetic scans."""
     return list(_scenes())

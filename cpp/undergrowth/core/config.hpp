@@ -168,6 +168,7 @@ struct VegetationParams {
     double beam_spacing_deg = 0.0;  ///< [deg] elevation step between beams; 0: estimated.
     double shadow_tolerance = 1.0;  ///< [beam gaps] slack of the shadow tests.
     double flexible_share = 0.5;    ///< share of an object's points that must show penetration.
+    double permeability_min = 0.15;  ///< share of beams across an object that must pass it.
 
     double BeamSpacing() const { return beam_spacing_deg * kDegToRad; }  ///< [rad]
 
@@ -186,6 +187,12 @@ struct VegetationParams {
                                     "an object is vegetation when at least this share of its "
                                     "points shows beams penetrating to the ground",
                                     0.0, 1.0));
+        f(p.permeability_min,
+          Between("permeability_min", "",
+                  "of the beams aimed within an object's elevation span, the share that passed it "
+                  "to reach the ground beyond must be at least this for vegetation (objects "
+                  "spanning 4 beams or more; cars and hedges stop nearly all)",
+                  0.0, 1.0));
     }
 };
 

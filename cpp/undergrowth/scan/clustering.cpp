@@ -20,6 +20,10 @@ struct ClusterInfo {
     bool ground_contact = false;
     int judged = 0;    // NEAR and FAR points
     int flexible = 0;  // of which showed penetration
+    float e_min = 10.0F;   // [rad] elevation span of its NEAR and FAR returns
+    float e_max = -10.0F;
+    int passed = 0;        // ground returns of beams within the span, beyond its front
+    bool permeable = true;  // beam permeability test (or too small to judge)
 };
 
 Obstacle TypeOf(const ClusterInfo& c, std::uint8_t flags, PointClass cls, const AnalysisParams& a) {
@@ -29,8 +33,8 @@ Obstacle TypeOf(const ClusterInfo& c, std::uint8_t flags, PointClass cls, const 
     // where the bumper meets it and may test it like anything standing on the ground.
     if (c.far && !c.ground_contact && c.d_min > a.bumper_top) return Obstacle::kOverhanging;
     if ((flags & kFlagSolid) != 0) return Obstacle::kTactile;
-    const bool flexible =
-        c.judged > 0 && c.flexible >= a.flexible_share * static_cast<float>(c.judged);
+    const bool flexible = c.permeable && c.judged > 0 &&
+                          c.flexible >= a.flexible_share * static_cast<float>(c.judged);
     return flexible ? Obstacle::kVegetation : Obstacle::kTactile;
 }
 
@@ -67,8 +71,29 @@ bool RestsOnStructure(const ColumnData& col, const ClusterInfo& c, std::int32_t 
     return false;
 }
 
+// Beam permeability of every cluster spanning at least 4 beams: of the beams aimed within its
+// elevation span, the share that passed it and reached the ground beyond its front (a ground
+// return from such a beam) against those it stopped (its own returns). Grass lets a third
+// through; a car, a hedge or a wall next to none. Beams passing beneath a car do not count:
+// they are below its span.
+void JudgePermeability(const ColumnData& col, const AnalysisParams& a,
+                       std::vector<ClusterInfo>* info) {
+    for (ClusterInfo& c : *info) {
+        if (c.judged == 0) continue;
+        const float span = c.e_max - c.e_min;
+        if (span < 4.0F * col.SpacingAt(0.5F * (c.e_min + c.e_max))) continue;
+        for (std::size_t i = 0; i < col.size(); ++i) {
+            const float e = col.elevation[i];
+            c.passed += col.IsGroundLevel(i) && col.p[i].s > c.s_min && e >= c.e_min &&
+                        e <= c.e_max;
+        }
+        const float share = static_cast<float>(c.passed) / static_cast<float>(c.passed + c.judged);
+        c.permeable = share >= a.permeability_min;
+    }
+}
+
 // Contacts and evidence of every cluster.
-std::vector<ClusterInfo> Describe(const ColumnData& col, int clusters) {
+std::vector<ClusterInfo> Describe(const ColumnData& col, const AnalysisParams& a, int clusters) {
     std::vector<ClusterInfo> info(static_cast<std::size_t>(clusters));
     // The column's top beam: a solid that fills it may reach higher than the sensor sees, so it
     // counts as touching the sky (a trunk seen by an HDL-64, whose top beam is +2 deg). Only a
@@ -97,6 +122,8 @@ std::vector<ClusterInfo> Describe(const ColumnData& col, int clusters) {
         c.d_min = std::min(c.d_min, col.height[i]);
         c.eps = std::max(c.eps, col.radius[i].eps);
         c.flexible += (col.flags[i] & kFlagFlexible) != 0 ? 1 : 0;
+        c.e_min = std::min(c.e_min, col.elevation[i]);
+        c.e_max = std::max(c.e_max, col.elevation[i]);
         if (!c.ground_contact) c.ground_contact = TouchesGround(col, i);
     }
     for (std::size_t c = 0; c < info.size(); ++c) {
@@ -105,6 +132,7 @@ std::vector<ClusterInfo> Describe(const ColumnData& col, int clusters) {
             ci.ground_contact = RestsOnStructure(col, ci, static_cast<std::int32_t>(c));
         }
     }
+    JudgePermeability(col, a, &info);
     return info;
 }
 
@@ -113,7 +141,7 @@ std::vector<ClusterInfo> Describe(const ColumnData& col, int clusters) {
 int ClusterAndJudge(ColumnData* col, const AnalysisParams& a) {
     if (col->size() == 0) return 0;
     const int clusters = RangeDbscan(col, a);
-    const std::vector<ClusterInfo> info = Describe(*col, clusters);
+    const std::vector<ClusterInfo> info = Describe(*col, a, clusters);
     for (std::size_t i = 0; i < col->size(); ++i) {
         if (col->cluster[i] < 0) continue;
         const ClusterInfo& c = info[static_cast<std::size_t>(col->cluster[i])];

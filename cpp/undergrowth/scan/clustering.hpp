@@ -19,8 +19,10 @@ namespace undergrowth::scan {
 ///     vehicle.bumper_top: OVERHANGING (the bumper would pass beneath: no tactile test);
 ///     resting on other above-ground returns (grass tops over grass) counts as ground contact;
 ///   - ground contact only (or NEAR points only): VEGETATION when at least
-///     vegetation.flexible_share of its points showed penetration (V-B), else TACTILE; points
-///     whose own shadow proved them solid stay TACTILE either way;
+///     vegetation.flexible_share of its points showed penetration (V-B) and, for objects that
+///     span 4 beams or more, at least vegetation.permeability_min of the beams aimed across
+///     its elevation span passed it to the ground beyond; else TACTILE. Points whose own shadow
+///     proved them solid stay TACTILE either way;
 ///   - SKY points: HARMLESS_OVERHANG (the robot passes beneath).
 /// Flags of V-C override: NEGATIVE on ground-level points, STEP on step faces. Negative regions
 /// get cluster ids of their own. Cluster ids are local to the column, from 0; returns the count.

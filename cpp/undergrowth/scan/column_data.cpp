@@ -32,6 +32,7 @@ AnalysisParams AnalysisParams::From(const Config& c) {
     a.beam_spacing = static_cast<float>(c.vegetation.BeamSpacing());
     a.shadow_tolerance = static_cast<float>(c.vegetation.shadow_tolerance);
     a.flexible_share = static_cast<float>(c.vegetation.flexible_share);
+    a.permeability_min = static_cast<float>(c.vegetation.permeability_min);
     a.eps_min = static_cast<float>(c.cluster.eps_min);
     a.eps_per_metre = static_cast<float>(c.cluster.eps_per_metre);
     a.eps_beams = static_cast<float>(c.cluster.eps_beams);

@@ -38,6 +38,7 @@ struct AnalysisParams {
     float beam_spacing = 0.0F;      ///< [rad] 0: estimate per column
     float shadow_tolerance = 1.0F;  ///< [beam gaps]
     float flexible_share = 0.5F;
+    float permeability_min = 0.15F;
     float eps_min = 0.2F;  ///< [m]
     float eps_per_metre = 0.02F;
     float eps_beams = 2.5F;

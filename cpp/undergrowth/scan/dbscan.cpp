@@ -60,10 +60,10 @@ private:
     std::vector<float> z_;
 };
 
-// Positions (into `members`) of the neighbours of member m.
-void Neighbours(const ColumnData& col, const std::vector<std::uint32_t>& members,
-                const StripIndex& index, std::size_t m, std::vector<std::uint32_t>* out) {
-    out->clear();
+// Visits the members k != m inside member m's neighbourhood.
+template <class Visit>
+void ForNeighbours(const ColumnData& col, const std::vector<std::uint32_t>& members,
+                   const StripIndex& index, std::size_t m, Visit visit) {
     const PlanePoint c = col.p[members[m]];
     const Radius e = col.radius[members[m]];
     index.Query(c.s - e.s, c.s + e.s, c.z - e.eps, c.z + e.eps, [&](std::uint32_t k) {
@@ -71,9 +71,23 @@ void Neighbours(const ColumnData& col, const std::vector<std::uint32_t>& members
         const PlanePoint q = col.p[members[k]];
         const float ds = (q.s - c.s) / e.s;
         const float dz = (q.z - c.z) / e.eps;
-        if (ds * ds + dz * dz <= 1.0F) out->push_back(k);
+        if (ds * ds + dz * dz <= 1.0F) visit(k);
     });
 }
+
+// Union-find over member positions, with path halving.
+struct Forest {
+    std::vector<std::uint32_t> parent;
+    void Reset(std::size_t n) {
+        parent.resize(n);
+        for (std::size_t k = 0; k < n; ++k) parent[k] = static_cast<std::uint32_t>(k);
+    }
+    std::uint32_t Find(std::uint32_t x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+    }
+    void Join(std::uint32_t x, std::uint32_t y) { parent[Find(x)] = Find(y); }
+};
 
 }  // namespace
 
@@ -88,59 +102,30 @@ Radius RadiusOf(const ColumnData& col, std::size_t i, const AnalysisParams& a) {
 
 namespace {
 
-// Cluster ids joined by the grazing links, with path halving.
-std::int32_t Find(std::vector<std::int32_t>* parent, std::int32_t c) {
-    while ((*parent)[static_cast<std::size_t>(c)] != c) {
-        (*parent)[static_cast<std::size_t>(c)] =
-            (*parent)[static_cast<std::size_t>((*parent)[static_cast<std::size_t>(c)])];
-        c = (*parent)[static_cast<std::size_t>(c)];
-    }
-    return c;
-}
-
 // Links members hit by neighbouring beams (consecutive in elevation) on a level surface: |dz|
 // within eps and |ds| within 1.2 bare-ground gaps at their height (at most 3 eps). A rock's
-// top or a branch seen at a grazing angle is sampled that sparsely along s. Returns the new
-// number of clusters, ids compacted.
-int LinkGrazing(ColumnData* col, const std::vector<std::uint32_t>& members, int clusters,
-                const AnalysisParams& a) {
-    std::vector<std::uint32_t>& order = col->queue_scratch;
-    order.assign(members.begin(), members.end());
-    std::sort(order.begin(), order.end(), [col](std::uint32_t x, std::uint32_t y) {
-        return col->elevation[x] < col->elevation[y];
+// top or a branch seen at a grazing angle is sampled that sparsely along s.
+void LinkGrazing(ColumnData* col, const std::vector<std::uint32_t>& members, Forest* forest,
+                 std::vector<std::uint8_t>* linked) {
+    std::vector<std::uint32_t>& order = col->queue_scratch;  // member positions by elevation
+    order.resize(members.size());
+    for (std::size_t k = 0; k < members.size(); ++k) order[k] = static_cast<std::uint32_t>(k);
+    std::sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) {
+        return col->elevation[members[x]] < col->elevation[members[y]];
     });
-    std::vector<std::int32_t>& id = col->cluster;
-    std::vector<std::int32_t> parent(static_cast<std::size_t>(clusters));
-    for (std::int32_t c = 0; c < clusters; ++c) parent[static_cast<std::size_t>(c)] = c;
     for (std::size_t k = 1; k < order.size(); ++k) {
         const std::uint32_t u = order[k - 1];
         const std::uint32_t v = order[k];
-        const PlanePoint p = col->p[u];
-        const PlanePoint q = col->p[v];
-        const float eps = std::max(col->radius[u].eps, col->radius[v].eps);
-        if (std::abs(q.z - p.z) > eps || std::abs(q.s - p.s) <= eps) continue;  // DBSCAN's
+        const PlanePoint p = col->p[members[u]];
+        const PlanePoint q = col->p[members[v]];
+        const float eps = std::max(col->radius[members[u]].eps, col->radius[members[v]].eps);
+        const float ds = std::abs(q.s - p.s);
+        if (std::abs(q.z - p.z) > eps || ds <= eps) continue;  // DBSCAN has judged those
         const float gap = col->BareGap(std::min(p.s, q.s), col->sensor_z - std::max(p.z, q.z));
-        if (std::abs(q.s - p.s) > std::min(3.0F * eps, 1.2F * gap)) continue;
-        if (id[u] < 0 && id[v] < 0) {
-            if (a.min_points > 2) continue;
-            id[u] = id[v] = static_cast<std::int32_t>(parent.size());
-            parent.push_back(id[u]);
-        } else if (id[u] < 0 || id[v] < 0) {
-            id[u] = id[v] = std::max(id[u], id[v]);
-        } else {
-            parent[static_cast<std::size_t>(Find(&parent, id[u]))] = Find(&parent, id[v]);
-        }
+        if (ds > std::min(3.0F * eps, 1.2F * gap)) continue;
+        forest->Join(u, v);
+        (*linked)[u] = (*linked)[v] = 1;
     }
-    // Compact ids in order of first appearance along s.
-    std::vector<std::int32_t> compact(parent.size(), -1);
-    int next = 0;
-    for (std::int32_t& c : id) {
-        if (c < 0) continue;
-        std::int32_t& r = compact[static_cast<std::size_t>(Find(&parent, c))];
-        if (r < 0) r = next++;
-        c = r;
-    }
-    return next;
 }
 
 }  // namespace
@@ -158,32 +143,39 @@ int RangeDbscan(ColumnData* col, const AnalysisParams& a) {
     }
     StripIndex index;
     index.Build(*col, members, a.eps_min);
-    std::vector<std::uint8_t>& visited = col->byte_scratch;
-    visited.assign(members.size(), 0);
-    std::vector<std::uint32_t>& queue = col->queue_scratch;
-    std::vector<std::uint32_t>& nb = col->neighbour_scratch;
-    int clusters = 0;
-    for (std::size_t m = 0; m < members.size(); ++m) {
-        if (visited[m]) continue;
-        visited[m] = 1;
-        Neighbours(*col, members, index, m, &nb);
-        if (static_cast<int>(nb.size()) + 1 < a.min_points) continue;  // noise, for now
-        const std::int32_t c = clusters++;
-        id[members[m]] = c;
-        queue.assign(nb.begin(), nb.end());  // expansion: only points still to reach
-        for (std::size_t q = 0; q < queue.size(); ++q) {
-            const std::uint32_t k = queue[q];
-            if (id[members[k]] < 0) id[members[k]] = c;  // border or core
-            if (visited[k]) continue;
-            visited[k] = 1;
-            Neighbours(*col, members, index, k, &nb);
-            if (static_cast<int>(nb.size()) + 1 < a.min_points) continue;  // a border point
-            for (std::uint32_t q2 : nb) {
-                if (!visited[q2] || id[members[q2]] < 0) queue.push_back(q2);
-            }
+    const std::size_t n = members.size();
+    // Core points have min_points - 1 neighbours; with min_points <= 2 every linked point is.
+    std::vector<std::uint8_t> core(n, 1);
+    if (a.min_points > 2) {
+        for (std::size_t m = 0; m < n; ++m) {
+            int count = 1;
+            ForNeighbours(*col, members, index, m, [&count](std::uint32_t) { ++count; });
+            core[m] = count >= a.min_points ? 1 : 0;
         }
     }
-    return LinkGrazing(col, members, clusters, a);
+    Forest forest;
+    forest.Reset(n);
+    std::vector<std::uint8_t>& linked = col->byte_scratch;
+    linked.assign(n, 0);
+    for (std::size_t m = 0; m < n; ++m) {
+        if (!core[m]) continue;
+        ForNeighbours(*col, members, index, m, [&](std::uint32_t k) {
+            if (!core[k] && linked[k]) return;  // a border point already claimed
+            forest.Join(static_cast<std::uint32_t>(m), k);
+            linked[m] = linked[k] = 1;
+        });
+    }
+    LinkGrazing(col, members, &forest, &linked);
+    // Cluster ids by first appearance along s; points never linked are noise.
+    std::vector<std::int32_t> root_id(n, -1);
+    int clusters = 0;
+    for (std::size_t m = 0; m < n; ++m) {
+        if (!linked[m]) continue;
+        std::int32_t& r = root_id[forest.Find(static_cast<std::uint32_t>(m))];
+        if (r < 0) r = clusters++;
+        id[members[m]] = r;
+    }
+    return clusters;
 }
 
 }  // namespace undergrowth::scan

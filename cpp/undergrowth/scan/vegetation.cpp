@@ -77,7 +77,10 @@ void JudgeRun(ColumnData* col, const Run& run, const AnalysisParams& a) {
     } else if (seen_behind) {
         const float slack =
             std::isfinite(s_land) ? a.shadow_tolerance * col->BareGapBefore(s_land, h_occ) : 0.0F;
-        if (s_b < s_land - slack) verdict = kFlagFlexible;
+        // The return behind came through the structure only if its beam ran below the
+        // occluder's: one from a higher beam passed over it (the roof of a car).
+        const bool below = col->Elevation(static_cast<std::size_t>(run.after)) < col->Elevation(o);
+        if (below && s_b < s_land - slack) verdict = kFlagFlexible;
     }
     for (std::size_t i = run.begin; i < run.end; ++i) {
         if (col->cls[i] != PointClass::kSky) col->flags[i] |= verdict;

@@ -18,7 +18,8 @@ namespace undergrowth::scan {
 ///    (kFlagSolid). Without a ground return behind the run, the shadow reaches the range limit.
 ///  - Penetration: a solid of p's height would hide the ground up to where p's beam would have
 ///    met the surface behind it (s_land; on level ground s_p H / (H - d_p)). A ground return
-///    nearer than s_land, by more than
+///    from a lower beam than p's (it ran beneath p, not over the structure's top) and nearer
+///    than s_land, by more than
 ///    shadow_tolerance bare-ground gaps, came through the structure: the run is flexible
 ///    (kFlagFlexible). Otherwise its shadow is complete but short: a small solid (kFlagCompact).
 void AnalyzeShadows(ColumnData* col, const AnalysisParams& a);

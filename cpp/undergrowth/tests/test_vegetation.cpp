@@ -46,7 +46,7 @@ TEST(Vegetation, PenetrableGrassIsVegetationWithTheGroundBeneath) {
         }
     }
     ASSERT_GT(runs, 4);
-    EXPECT_GE(veg / runs, 0.65);  // the rest TACTILE where a stretch stops every beam
+    EXPECT_GE(veg / runs, 0.6);  // the rest TACTILE where a stretch stops every beam
 }
 
 TEST(Vegetation, DenseBushIsNotCalledVegetationBySingleScanEvidence) {

@@ -114,3 +114,44 @@ def top_view(
     out = _save(fig, path)
     plt.close(fig)
     return out
+
+
+def scan_gallery(
+    path: Path,
+    panels: list[tuple[str, np.ndarray, np.ndarray, np.ndarray, np.ndarray]],
+    columns: int = 2,
+    s_range: tuple[float, float] = (0.0, 14.0),
+    sensor_z: float = 1.4,
+) -> Path:
+    """Several vertical scans side by side, coloured by obstacle type.
+
+    panels: (title, s, z, obstacle, ground nodes) per scan.
+    """
+    plt = _pyplot()
+    rows = (len(panels) + columns - 1) // columns
+    fig, axes = plt.subplots(rows, columns, figsize=(6.2 * columns, 2.3 * rows), squeeze=False)
+    for ax in axes.ravel()[len(panels) :]:
+        ax.axis("off")
+    for ax, (title, s, z, obstacle, ground) in zip(axes.ravel(), panels, strict=False):
+        order = np.argsort(obstacle, kind="stable")
+        ax.scatter(s[order], z[order], c=colors_of(obstacle[order], OBSTACLE_COLORS), s=6, lw=0)
+        if len(ground):
+            ax.plot(ground[:, 0], ground[:, 1], "-", color="#3e2723", lw=0.8)
+        ax.plot([0.0], [sensor_z], marker="v", color="black", ms=5)
+        ax.set_xlim(*s_range)
+        ax.set_ylim(-1.2, 3.2)
+        ax.set_title(title, fontsize=8)
+        ax.grid(alpha=0.3)
+        ax.tick_params(labelsize=7)
+    from matplotlib.lines import Line2D
+
+    present = np.unique(np.concatenate([p[3] for p in panels])).tolist()
+    handles = [
+        Line2D([], [], marker="o", ls="", color=OBSTACLE_COLORS[v][1], label=OBSTACLE_COLORS[v][0])
+        for v in present
+    ]
+    fig.tight_layout(rect=(0, 0.05, 1, 1))
+    fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=8, frameon=False)
+    out = _save(fig, path)
+    plt.close(fig)
+    return out
