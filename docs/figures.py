@@ -12,6 +12,7 @@ from undergrowth.viz.colors import CLASS_COLORS, colors_of
 from undergrowth.viz.figures import _pyplot
 
 OUT = Path(__file__).resolve().parent / "images"
+DATA = Path(__file__).resolve().parents[2] / "shared" / "data"
 
 
 def conventions() -> Path:
@@ -74,5 +75,31 @@ def conventions() -> Path:
     return path
 
 
+def kitti_obstacles() -> Path | None:
+    """Top view of SemanticKITTI 00/000000 by obstacle type (needs ../shared/data)."""
+    from undergrowth.io.kitti import read_bin
+    from undergrowth.viz.colors import OBSTACLE_COLORS
+    from undergrowth.viz.figures import top_view
+
+    scan = DATA / "semantickitti/sequences/00/velodyne/000000.bin"
+    if not scan.exists():
+        print(f"{scan} not found; skipped")
+        return None
+    raw = read_bin(scan)
+    cfg = ug.Config()
+    cfg.mount.z = 1.73
+    sensor = np.array([cfg.mount.x, cfg.mount.y, cfg.mount.z])
+    res = ug.ScanAnalyzer(cfg).analyze_cloud(raw[:, :3].astype(np.float64) + sensor, sensor)
+    return top_view(
+        OUT / "kitti_000000_obstacles.png",
+        raw[:, :2],
+        res.obstacle,
+        OBSTACLE_COLORS,
+        title="SemanticKITTI 00/000000: obstacle types",
+        extent=22,
+    )
+
+
 if __name__ == "__main__":
     print(conventions())
+    print(kitti_obstacles())
