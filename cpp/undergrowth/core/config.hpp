@@ -165,9 +165,9 @@ struct ScanParams {
 
 /// Vegetation discrimination by shadow and penetration (paper Sec. V-B, Fig. 4).
 struct VegetationParams {
-    double beam_spacing_deg = 0.0;  ///< [deg] elevation step between beams; 0: estimated.
-    double shadow_tolerance = 1.0;  ///< [beam gaps] slack of the shadow tests.
-    double flexible_share = 0.5;    ///< share of an object's points that must show penetration.
+    double beam_spacing_deg = 0.0;   ///< [deg] elevation step between beams; 0: estimated.
+    double shadow_tolerance = 1.0;   ///< [beam gaps] slack of the shadow tests.
+    double flexible_share = 0.5;     ///< share of an object's points that must show penetration.
     double permeability_min = 0.15;  ///< share of beams across an object that must pass it.
 
     double BeamSpacing() const { return beam_spacing_deg * kDegToRad; }  ///< [rad]

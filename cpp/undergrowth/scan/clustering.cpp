@@ -18,11 +18,11 @@ struct ClusterInfo {
     bool far = false;
     bool sky = false;
     bool ground_contact = false;
-    int judged = 0;    // NEAR and FAR points
-    int flexible = 0;  // of which showed penetration
-    float e_min = 10.0F;   // [rad] elevation span of its NEAR and FAR returns
+    int judged = 0;       // NEAR and FAR points
+    int flexible = 0;     // of which showed penetration
+    float e_min = 10.0F;  // [rad] elevation span of its NEAR and FAR returns
     float e_max = -10.0F;
-    int passed = 0;        // ground returns of beams within the span, beyond its front
+    int passed = 0;         // ground returns of beams within the span, beyond its front
     bool permeable = true;  // beam permeability test (or too small to judge)
 };
 
@@ -84,8 +84,8 @@ void JudgePermeability(const ColumnData& col, const AnalysisParams& a,
         if (span < 4.0F * col.SpacingAt(0.5F * (c.e_min + c.e_max))) continue;
         for (std::size_t i = 0; i < col.size(); ++i) {
             const float e = col.elevation[i];
-            c.passed += col.IsGroundLevel(i) && col.p[i].s > c.s_min && e >= c.e_min &&
-                        e <= c.e_max;
+            c.passed +=
+                col.IsGroundLevel(i) && col.p[i].s > c.s_min && e >= c.e_min && e <= c.e_max;
         }
         const float share = static_cast<float>(c.passed) / static_cast<float>(c.passed + c.judged);
         c.permeable = share >= a.permeability_min;

@@ -11,9 +11,10 @@ Radius RadiusOf(const ColumnData& col, std::size_t i, const AnalysisParams& a);
 
 /// DBSCAN (minPts = cluster.min_points) over the NEAR, FAR and SKY points of the column, with
 /// point i's neighbours those within its radius, computed with union-find: core points join
-/// their neighbours, a border point joins the first core point that reaches it. Then returns of neighbouring beams on a level
-/// surface are linked even when farther apart along s, up to 1.2 bare-ground beam gaps (at most
-/// 3 eps): a rock's top seen at a grazing angle is sampled that sparsely. Writes col->cluster
+/// their neighbours, a border point joins the first core point that reaches it. Then returns of
+/// neighbouring beams on a level surface are linked even when farther apart along s, up to 1.2
+/// bare-ground beam gaps (at most 3 eps): a rock's top seen at a grazing angle is sampled that
+/// sparsely. Writes col->cluster
 /// (-1 for noise and for points not clustered) and col->radius; returns the number of clusters.
 int RangeDbscan(ColumnData* col, const AnalysisParams& a);
 
