@@ -9,6 +9,7 @@
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
+#include <array>
 #include <cstring>
 #include <optional>
 #include <stdexcept>
@@ -19,6 +20,8 @@
 
 #include "undergrowth/core/config.hpp"
 #include "undergrowth/core/types.hpp"
+#include "undergrowth/memory/layers.hpp"
+#include "undergrowth/pipeline/pipeline.hpp"
 #include "undergrowth/scan/scan_analyzer.hpp"
 
 namespace nb = nanobind;
@@ -102,6 +105,8 @@ nb::dict ResultToDict(ug::scan::ScanResult&& r) {
     d["ground_index"] = ToNumpy(std::move(r.ground_index), {k});
     d["roughness"] = ToNumpy(std::move(rough), {w, 4});
     d["roughness_column"] = ToNumpy(std::move(rough_column), {w});
+    d["local_slope"] = ToNumpy(std::move(r.local_slope), {n});
+    d["local_roughness"] = ToNumpy(std::move(r.local_roughness), {n});
     return d;
 }
 
@@ -226,6 +231,205 @@ nb::dict AnalyzeCloud(ug::scan::ScanAnalyzer& a,
     return ResultToDict(std::move(r));
 }
 
+// ---- pipeline, map, sensors -----------------------------------------------------------------
+
+using Matrix = nb::ndarray<const double, nb::shape<4, 4>, nb::device::cpu>;
+
+std::array<double, 16> RowMajor(const Matrix& m) {
+    std::array<double, 16> out{};
+    for (size_t i = 0; i < 4; ++i) {
+        for (size_t j = 0; j < 4; ++j) out[4 * i + j] = m(i, j);
+    }
+    return out;
+}
+
+template <class T>
+nb::dict Process(ug::Pipeline& p, const nb::ndarray<const T, nb::ndim<2>, nb::device::cpu>& points,
+                 const Matrix& pose, std::optional<ColumnArray> column,
+                 std::optional<Matrix> sensor_pose, double stamp) {
+    const ug::PointsView view = ViewOf(points);
+    const std::array<double, 16> world_T_vehicle = RowMajor(pose);
+    std::array<double, 16> vehicle_T_sensor{};
+    if (sensor_pose) vehicle_T_sensor = RowMajor(*sensor_pose);
+    ug::ColumnsView cols;
+    if (column) cols = {column->data(), column->shape(0), column->stride(0)};
+    ug::scan::ScanResult r;
+    ug::StageTiming timing;
+    {
+        nb::gil_scoped_release release;
+        p.Process(view, world_T_vehicle.data(), column ? &cols : nullptr,
+                  sensor_pose ? vehicle_T_sensor.data() : nullptr, stamp, &r, &timing);
+    }
+    nb::dict d = ResultToDict(std::move(r));
+    nb::dict t;
+    t["transform"] = timing.transform;
+    t["analysis"] = timing.analysis;
+    t["map"] = timing.map;
+    t["sensors"] = timing.sensors;
+    t["total"] = timing.total;
+    d["timing"] = t;
+    return d;
+}
+
+nb::dict MapInfo(const ug::memory::GridMap& m) {
+    nb::dict d;
+    d["size"] = m.Size();
+    d["resolution"] = m.Resolution();
+    d["element_fields"] = m.ElementFields();
+    d["origin"] = nb::make_tuple(m.Origin().x, m.Origin().y);
+    d["placed"] = m.Placed();
+    d["voxels"] = m.Voxels();
+    d["voxel_size"] = m.VoxelSize();
+    d["bytes"] = m.Bytes();
+    return d;
+}
+
+nb::ndarray<nb::numpy, float> MapLayer(const ug::memory::GridMap& m, const std::string& name) {
+    const auto n = static_cast<size_t>(m.Size());
+    std::vector<float> out(n * n);
+    ug::memory::Layer(m, name, out.data());
+    return ToNumpy(std::move(out), {n, n});
+}
+
+nb::ndarray<nb::numpy, std::int8_t> MapOccupancy(const ug::memory::GridMap& m) {
+    const auto n = static_cast<size_t>(m.Size());
+    std::vector<std::int8_t> out(n * n);
+    ug::memory::Occupancy(m, out.data());
+    return ToNumpy(std::move(out), {n, n});
+}
+
+nb::object MapQuery(const ug::memory::GridMap& m, double x, double y) {
+    ug::memory::Index idx;
+    if (!m.IndexOf(x, y, &idx)) return nb::none();
+    const ug::memory::Field& f = m.At(idx);
+    const ug::memory::FieldSummary s = m.Summary(idx);
+    nb::dict d;
+    d["row"] = idx.row;
+    d["col"] = idx.col;
+    d["known"] = s.known;
+    d["elevation"] = f.ground.elevation;
+    d["slope"] = f.ground.slope;
+    d["roughness"] = f.ground.roughness;
+    d["obstacle"] = static_cast<ug::Obstacle>(s.type);
+    d["rating"] = s.rating;
+    d["vegetation"] = s.vegetation;
+    d["permeability"] = s.permeability;
+    d["top"] = s.top;
+    d["object"] = s.object;
+    nb::list parts;
+    const char* slots[] = {"vegetation", "solid", "negative", "overhang"};
+    for (int k = 0; k < ug::memory::kSlots; ++k) {
+        const ug::memory::ObjectPart& p = f.parts[static_cast<size_t>(k)];
+        if (p.Empty()) continue;
+        nb::dict pd;
+        pd["slot"] = slots[k];
+        pd["type"] = p.type;
+        pd["bottom"] = p.bottom;
+        pd["top"] = p.top;
+        pd["object"] = m.Root(p.object);
+        pd["hits"] = p.hits;
+        pd["stamp"] = p.stamp;
+        parts.append(pd);
+    }
+    d["parts"] = parts;
+    std::vector<std::uint16_t> hits(static_cast<size_t>(m.Voxels()));
+    std::vector<std::uint16_t> passes(static_cast<size_t>(m.Voxels()));
+    for (int k = 0; k < m.Voxels(); ++k) {
+        hits[static_cast<size_t>(k)] = m.VoxelHits(idx, k);
+        passes[static_cast<size_t>(k)] = m.VoxelPasses(idx, k);
+    }
+    const size_t v = hits.size();
+    d["voxel_hits"] = ToNumpy(std::move(hits), {v});
+    d["voxel_passes"] = ToNumpy(std::move(passes), {v});
+    return d;
+}
+
+using F32 = nb::ndarray<const float, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
+using U8 = nb::ndarray<const std::uint8_t, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
+using I32 = nb::ndarray<const std::int32_t, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
+
+void MapInsert(ug::memory::GridMap& m,
+               const nb::ndarray<const float, nb::shape<-1, 3>, nb::c_contig, nb::device::cpu>& xyz,
+               const U8& label, const U8& obstacle, const I32& cluster, const F32& height,
+               const F32& slope, const F32& roughness, std::array<double, 3> sensor, double stamp) {
+    const size_t n = xyz.shape(0);
+    for (size_t len : {label.shape(0), obstacle.shape(0), cluster.shape(0), height.shape(0),
+                       slope.shape(0), roughness.shape(0)}) {
+        if (len != n) throw std::invalid_argument("insert: every array needs one value per point");
+    }
+    ug::memory::MapFrame f;
+    f.xyz = xyz.data();
+    f.n = n;
+    f.label = label.data();
+    f.obstacle = obstacle.data();
+    f.cluster = cluster.data();
+    f.height = height.data();
+    f.slope = slope.data();
+    f.roughness = roughness.data();
+    f.sensor = {sensor[0], sensor[1], sensor[2]};
+    f.stamp = stamp;
+    m.Insert(f);
+}
+
+nb::dict SectorToDict(const ug::sensors::SectorMap& s) {
+    nb::dict d;
+    d["name"] = s.name;
+    d["kind"] = s.kind == ug::sensors::SectorKind::kPolar ? "polar" : "cartesian";
+    d["critical"] = s.critical_only;
+    d["distance"] = ToNumpy(std::vector<float>(s.distance), {s.distance.size()});
+    d["rating"] = ToNumpy(std::vector<float>(s.rating), {s.rating.size()});
+    d["type"] = ToNumpy(std::vector<std::uint8_t>(s.type), {s.type.size()});
+    d["count"] = ToNumpy(std::vector<std::int32_t>(s.count), {s.count.size()});
+    d["angle"] = ToNumpy(std::vector<float>(s.angle), {s.angle.size()});
+    std::vector<float> centres;
+    for (size_t k = 0; k < s.centre_x.size(); ++k) {
+        centres.push_back(s.centre_x[k]);
+        centres.push_back(s.centre_y[k]);
+    }
+    d["centres"] = ToNumpy(std::move(centres), {s.centre_x.size(), 2});
+    return d;
+}
+
+nb::dict RegionToDict(const ug::sensors::SectorRegion& r) {
+    nb::dict d;
+    d["name"] = r.name;
+    d["kind"] = r.kind == ug::sensors::SectorKind::kPolar ? "polar" : "cartesian";
+    d["origin_x"] = r.origin_x;
+    d["origin_y"] = r.origin_y;
+    d["heading"] = r.heading;
+    d["fov"] = r.fov;
+    d["sector_width"] = r.sector_width;
+    d["range"] = r.range;
+    d["x0"] = r.x0, d["x1"] = r.x1, d["y0"] = r.y0, d["y1"] = r.y1;
+    d["nx"] = r.nx, d["ny"] = r.ny;
+    return d;
+}
+
+ug::sensors::SectorRegion RegionFromDict(const nb::dict& d) {
+    ug::sensors::SectorRegion r;
+    r.name = nb::cast<std::string>(d["name"]);
+    const std::string kind = nb::cast<std::string>(d["kind"]);
+    if (kind != "polar" && kind != "cartesian") {
+        throw std::invalid_argument("regions: kind must be 'polar' or 'cartesian', got '" + kind +
+                                    "'");
+    }
+    r.kind =
+        kind == "polar" ? ug::sensors::SectorKind::kPolar : ug::sensors::SectorKind::kCartesian;
+    auto get = [&d](const char* key, double fallback) {
+        return d.contains(key) ? nb::cast<double>(d[key]) : fallback;
+    };
+    r.origin_x = get("origin_x", r.origin_x);
+    r.origin_y = get("origin_y", r.origin_y);
+    r.heading = get("heading", r.heading);
+    r.fov = get("fov", r.fov);
+    r.sector_width = get("sector_width", r.sector_width);
+    r.range = get("range", r.range);
+    r.x0 = get("x0", r.x0), r.x1 = get("x1", r.x1), r.y0 = get("y0", r.y0), r.y1 = get("y1", r.y1);
+    r.nx = static_cast<int>(get("nx", r.nx));
+    r.ny = static_cast<int>(get("ny", r.ny));
+    return r;
+}
+
 }  // namespace
 
 NB_MODULE(_core, m) {
@@ -267,4 +471,49 @@ NB_MODULE(_core, m) {
         .def("analyze_cloud", &AnalyzeCloud<float>, "points"_a, "sensor"_a, "column"_a = nb::none())
         .def("analyze_cloud", &AnalyzeCloud<double>, "points"_a, "sensor"_a,
              "column"_a = nb::none());
+
+    nb::class_<ug::memory::GridMap>(m, "CoreGridMap")
+        .def(nb::init<const ug::Config&>(), "config"_a)
+        .def("info", &MapInfo)
+        .def("layer", &MapLayer, "name"_a)
+        .def_static("layer_names", []() { return ug::memory::LayerNames(); })
+        .def("occupancy", &MapOccupancy)
+        .def("query", &MapQuery, "x"_a, "y"_a)
+        .def("recentre", &ug::memory::GridMap::Recentre, "x"_a, "y"_a)
+        .def("clear", &ug::memory::GridMap::Clear)
+        .def("insert", &MapInsert, "xyz"_a, "label"_a, "obstacle"_a, "cluster"_a, "height"_a,
+             "slope"_a, "roughness"_a, "sensor"_a, "stamp"_a);
+
+    nb::class_<ug::Pipeline>(m, "CorePipeline")
+        .def(nb::init<const ug::Config&>(), "config"_a)
+        .def("process", &Process<float>, "points"_a, "pose"_a, "column"_a = nb::none(),
+             "sensor_pose"_a = nb::none(), "stamp"_a = 0.0)
+        .def("process", &Process<double>, "points"_a, "pose"_a, "column"_a = nb::none(),
+             "sensor_pose"_a = nb::none(), "stamp"_a = 0.0)
+        .def_prop_ro(
+            "map", [](ug::Pipeline& p) -> ug::memory::GridMap& { return p.MutableMap(); },
+            nb::rv_policy::reference_internal)
+        .def("sensors",
+             [](const ug::Pipeline& p) {
+                 nb::list out;
+                 for (const auto& s : p.Sensors()) out.append(SectorToDict(s));
+                 return out;
+             })
+        .def("regions",
+             [](const ug::Pipeline& p) {
+                 nb::list out;
+                 for (const auto& r : p.Regions()) out.append(RegionToDict(r));
+                 return out;
+             })
+        .def("set_regions",
+             [](ug::Pipeline& p, const nb::list& regions) {
+                 std::vector<ug::sensors::SectorRegion> rs;
+                 for (nb::handle h : regions) rs.push_back(RegionFromDict(nb::cast<nb::dict>(h)));
+                 p.SetRegions(std::move(rs));
+             })
+        .def("world_points", [](const ug::Pipeline& p) {
+            std::vector<float> w = p.WorldPoints();
+            const size_t n = w.size() / 3;
+            return ToNumpy(std::move(w), {n, 3});
+        });
 }

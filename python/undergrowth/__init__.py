@@ -7,6 +7,8 @@ Off-road Terrain" (RAVON) and carries it further. See README.md and DESIGN.md.
 from undergrowth import _core
 from undergrowth._core import Obstacle, PointClass
 from undergrowth.config import Config, ConfigError
+from undergrowth.memory import GridMap
+from undergrowth.pipeline import FrameResult, Pipeline, SectorMap, SectorRegion
 from undergrowth.scan import ScanAnalyzer, ScanResult
 
 __version__ = _core.__version__
@@ -19,9 +21,14 @@ __all__ = [
     "CRITICAL_OBSTACLES",
     "Config",
     "ConfigError",
+    "FrameResult",
+    "GridMap",
     "Obstacle",
+    "Pipeline",
     "PointClass",
     "ScanAnalyzer",
     "ScanResult",
+    "SectorMap",
+    "SectorRegion",
     "__version__",
 ]

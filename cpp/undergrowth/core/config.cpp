@@ -62,6 +62,13 @@ void CheckRelations(const Config& c, std::vector<std::string>* errors) {
             "vehicle.bumper_top: must be smaller than vehicle.height");
     require(c.scan.min_range < c.scan.max_range,
             "scan.min_range: must be smaller than scan.max_range");
+    const double elements = c.map.size / c.map.ElementSize();
+    require(std::abs(elements - std::round(elements)) < 1e-6 && std::round(elements) >= 3,
+            "map.size: must be a whole number (3 or more) of elements of "
+            "map.field_size * map.element_fields");
+    require(c.map.FieldsPerSide() <= 4096, "map.size: at most 4096 fields per side");
+    require(c.map.size >= 2.0 * c.map.ElementSize() + 2.0 * c.map.centre_margin,
+            "map.centre_margin: the centre area must fit well inside the map");
 }
 
 }  // namespace

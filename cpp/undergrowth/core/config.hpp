@@ -255,6 +255,92 @@ struct RatingParams {
     }
 };
 
+/// The short-term memory (paper Sec. VI): a scrolling robot-centred grid map.
+struct MapParams {
+    double size = 40.0;            ///< [m] side of the square map, a whole number of elements.
+    double field_size = 0.2;       ///< [m] side of one field (one wheel's contact area).
+    int element_fields = 5;        ///< fields per element side: 1 m elements of 5 x 5 fields.
+    double centre_margin = 0.1;    ///< [m] the centre area is one element plus this each side.
+    double ground_update = 0.3;    ///< weight of the newest scan in a field's ground estimate.
+    double voxel_size = 0.2;       ///< [m] height of one voxel of a field's column.
+    double trace_length = 6.0;     ///< [m] the last stretch of each beam traced through voxels.
+    double scan_weight = 20.0;     ///< [beams] weight of the scan's verdict against voxels.
+    double permeable_share = 0.3;  ///< voxel pass share at which a structure is fully flexible.
+
+    int FieldsPerSide() const { return static_cast<int>(std::lround(size / field_size)); }
+    double ElementSize() const { return field_size * element_fields; }  ///< [m]
+
+    template <class Self, class F>
+    static void Fields(Self& p, F&& f) {
+        f(p.size, Positive("size", "m",
+                           "side of the square, robot-centred map; a whole number of elements "
+                           "(default 40 m x 40 m)"));
+        f(p.field_size, Positive("field_size", "m",
+                                 "side of one field: the contact area of one wheel (paper Sec. VI: "
+                                 "20 cm)"));
+        f(p.element_fields,
+          Between("element_fields", "",
+                  "fields per element side; elements scroll and bound object merging (paper: 5, "
+                  "1 m elements)",
+                  1.0, 100.0));
+        f(p.centre_margin, NonNegative("centre_margin", "m",
+                                       "the centre area, where the robot may move without the map "
+                                       "scrolling, is one element plus this margin on each side, "
+                                       "so the map does not oscillate"));
+        f(p.ground_update, Between("ground_update", "",
+                                   "weight of the newest scan in a field's elevation, slope and "
+                                   "roughness (exponential update; the first scan sets them)",
+                                   0.0, 1.0, true));
+        f(p.voxel_size, Positive("voxel_size", "m",
+                                 "height of one voxel of a field's column, from the ground to the "
+                                 "robot's height"));
+        f(p.trace_length, NonNegative("trace_length", "m",
+                                      "how much of each beam, back from its return, is traced "
+                                      "through the voxels to count passes"));
+        f(p.scan_weight, NonNegative("scan_weight", "beams",
+                                     "weight of the scans' verdict in an object's vegetation "
+                                     "estimate, in beams: the voxel statistics outweigh it once "
+                                     "more beams than this met the object's voxels"));
+        f(p.permeable_share, Between("permeable_share", "",
+                                     "share of beams passing an object's voxels at which it counts "
+                                     "as fully flexible (grass lets about a third through)",
+                                     0.0, 1.0, true));
+    }
+};
+
+/// The virtual sensors' default regions (paper Sec. VII), in the vehicle frame.
+struct SensorParams {
+    double polar_fov_deg = 180.0;    ///< [deg] front polar map: field of view.
+    double polar_sector_deg = 10.0;  ///< [deg] front polar map: sector width.
+    double polar_range = 10.0;       ///< [m] front polar map: reach from the bumper.
+    int lanes = 7;                   ///< front Cartesian map: lanes across.
+    double lane_width = 0.6;         ///< [m] width of one lane.
+    double lane_length = 10.0;       ///< [m] reach of the lanes from the bumper.
+    double side_width = 3.0;         ///< [m] side maps: reach sideways from the footprint.
+    int side_cells = 6;              ///< side maps: cells along the vehicle (and its length ahead).
+    double rear_length = 5.0;        ///< [m] rear map: reach behind the footprint.
+    int rear_lanes = 4;              ///< rear map: lanes across.
+
+    template <class Self, class F>
+    static void Fields(Self& p, F&& f) {
+        f(p.polar_fov_deg,
+          Between("polar_fov_deg", "deg", "field of view of the front polar sector map", 0.0, 360.0,
+                  true));
+        f(p.polar_sector_deg, Between("polar_sector_deg", "deg",
+                                      "sector width of the front polar map", 0.0, 180.0, true));
+        f(p.polar_range, Positive("polar_range", "m", "reach of the front polar map"));
+        f(p.lanes, Between("lanes", "", "lanes of the front Cartesian map", 1.0, 64.0));
+        f(p.lane_width, Positive("lane_width", "m", "width of one front lane"));
+        f(p.lane_length, Positive("lane_length", "m", "reach of the front lanes from the bumper"));
+        f(p.side_width, Positive("side_width", "m", "reach of the side maps from the footprint"));
+        f(p.side_cells,
+          Between("side_cells", "", "cells of each side map along the vehicle", 1.0, 64.0));
+        f(p.rear_length,
+          Positive("rear_length", "m", "reach of the rear map behind the footprint"));
+        f(p.rear_lanes, Between("rear_lanes", "", "lanes of the rear map", 1.0, 64.0));
+    }
+};
+
 /// The whole configuration. Sections are visited in a fixed order by `Sections`.
 struct Config {
     VehicleParams vehicle;
@@ -264,6 +350,8 @@ struct Config {
     TerrainParams terrain;
     ClusterParams cluster;
     RatingParams rating;
+    MapParams map;
+    SensorParams sensors;
 
     template <class Self, class F>
     static void Sections(Self& c, F&& f) {
@@ -274,6 +362,8 @@ struct Config {
         f("terrain", c.terrain);
         f("cluster", c.cluster);
         f("rating", c.rating);
+        f("map", c.map);
+        f("sensors", c.sensors);
     }
 
     /// [m] upper limit of NEAR_GROUND: the ground clearance.

@@ -36,6 +36,30 @@ constexpr bool IsCritical(Obstacle o) {
            o == Obstacle::kNegative || o == Obstacle::kStep;
 }
 
+/// How much an obstacle type restricts the robot, for picking the worst of several:
+/// none < harmless overhang < vegetation < tactile < the critical types.
+constexpr int Severity(Obstacle o) {
+    switch (o) {
+        case Obstacle::kNone:
+            return 0;
+        case Obstacle::kHarmlessOverhang:
+            return 1;
+        case Obstacle::kVegetation:
+            return 2;
+        case Obstacle::kTactile:
+            return 3;
+        case Obstacle::kStep:
+            return 4;
+        case Obstacle::kNegative:
+            return 5;
+        case Obstacle::kOverhanging:
+            return 6;
+        case Obstacle::kInsurmountable:
+            return 7;
+    }
+    return 0;
+}
+
 /// A point in the in-plane coordinates of one column: s [m] signed horizontal distance from the
 /// sensor's foot along the column direction, z [m] height in the gravity-aligned vehicle frame.
 struct PlanePoint {

@@ -223,6 +223,10 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
         out->critical[idx] = IsCritical(col.obstacle[i]) ? 1 : 0;
         out->rating[idx] = col.rating[i];
         out->cluster[idx] = col.cluster[i] >= 0 ? col.cluster[i] + next_cluster_ : -1;
+        if (col.cls[i] == PointClass::kGround) {
+            out->local_slope[idx] = std::atan(col.profile.SlopeAt(col.p[i].s));
+            out->local_roughness[idx] = col.roughness[i];
+        }
     }
     next_cluster_ += clusters;
     const auto& nodes = col.profile.Nodes();

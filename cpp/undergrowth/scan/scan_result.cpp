@@ -12,6 +12,8 @@ void ScanResult::Reset(std::size_t n) {
     cluster.assign(n, -1);
     ground_distance.assign(n, std::numeric_limits<float>::quiet_NaN());
     column.assign(n, -1);
+    local_slope.assign(n, std::numeric_limits<float>::quiet_NaN());
+    local_roughness.assign(n, std::numeric_limits<float>::quiet_NaN());
     ground.clear();
     ground_column.clear();
     ground_index.clear();

@@ -28,6 +28,8 @@ struct ScanResult {
     std::vector<std::int32_t> cluster;   ///< cluster id per point, -1 where none.
     std::vector<float> ground_distance;  ///< [m] height over the surface, NaN where unknown.
     std::vector<std::int32_t> column;    ///< column id used per point, -1 where discarded.
+    std::vector<float> local_slope;      ///< [rad] surface inclination at GROUND points, else NaN.
+    std::vector<float> local_roughness;  ///< [m^2] roughness at GROUND points, else NaN.
 
     std::vector<PlanePoint> ground;           ///< gr_0 and the representatives, per column.
     std::vector<std::int32_t> ground_column;  ///< column id of each ground node.

@@ -61,7 +61,6 @@ void JudgeRun(ColumnData* col, const Run& run, const AnalysisParams& a) {
     const PlanePoint po = col->p[o];
     const float d = col->height[o];
     const float h_occ = col->sensor_z - (po.z - d);  // sensor height over the surface there
-    const float inf = std::numeric_limits<float>::infinity();
     const float s_land = Landing(*col, po, po.z - d);
 
     const bool seen_behind = run.after >= 0;

@@ -1,0 +1,185 @@
+#include "undergrowth/memory/grid_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace undergrowth::memory {
+
+Slot SlotOf(Obstacle o) {
+    switch (o) {
+        case Obstacle::kVegetation:
+            return Slot::kVegetation;
+        case Obstacle::kNegative:
+            return Slot::kNegative;
+        case Obstacle::kOverhanging:
+        case Obstacle::kHarmlessOverhang:
+            return Slot::kOverhang;
+        default:
+            return Slot::kSolid;
+    }
+}
+
+GridMap::GridMap(const Config& config) : config_(config) {
+    const std::vector<std::string> errors = Validate(config_);
+    if (!errors.empty()) throw std::invalid_argument("invalid configuration: " + errors.front());
+    n_ = config_.map.FieldsPerSide();
+    e_ = config_.map.element_fields;
+    res_ = config_.map.field_size;
+    vsize_ = config_.map.voxel_size;
+    vox_ = std::max(1, static_cast<int>(std::ceil(config_.vehicle.height / vsize_)));
+    const std::size_t fields = static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_);
+    fields_.assign(fields, Field{});
+    hits_.assign(fields * static_cast<std::size_t>(vox_), 0);
+    passes_.assign(fields * static_cast<std::size_t>(vox_), 0);
+    element_hits_.assign(fields / static_cast<std::size_t>(e_ * e_), 0);
+}
+
+bool GridMap::IndexOf(double x, double y, Index* idx) const {
+    if (!placed_) return false;
+    const double c = std::floor((x - ox_) / res_);
+    const double r = std::floor((y - oy_) / res_);
+    if (!(c >= 0.0 && c < n_ && r >= 0.0 && r < n_)) return false;
+    idx->row = static_cast<int>(r);
+    idx->col = static_cast<int>(c);
+    return true;
+}
+
+Vec3 GridMap::CentreOf(Index idx) const {
+    return {ox_ + (idx.col + 0.5) * res_, oy_ + (idx.row + 0.5) * res_, 0.0};
+}
+
+std::int64_t GridMap::ElementOf(Index idx) const {
+    const double elem = res_ * e_;
+    const auto ex = static_cast<std::int64_t>(std::floor((ox_ + idx.col * res_) / elem + 1e-9));
+    const auto ey = static_cast<std::int64_t>(std::floor((oy_ + idx.row * res_) / elem + 1e-9));
+    return ex * 4294967296LL + (ey & 0xFFFFFFFFLL);
+}
+
+std::size_t GridMap::StorageElement(std::size_t s) const {
+    const std::size_t r = s / static_cast<std::size_t>(n_);
+    const std::size_t c = s % static_cast<std::size_t>(n_);
+    return (r / e_) * static_cast<std::size_t>(n_ / e_) + c / e_;
+}
+
+void GridMap::ResetField(std::size_t s) {
+    fields_[s] = Field{};
+    std::fill_n(hits_.begin() + static_cast<std::ptrdiff_t>(s * vox_), vox_, 0);
+    std::fill_n(passes_.begin() + static_cast<std::ptrdiff_t>(s * vox_), vox_, 0);
+}
+
+void GridMap::ClearStorageRow(int r) {
+    for (int c = 0; c < n_; ++c) ResetField(static_cast<std::size_t>(r) * n_ + c);
+    for (int c = 0; c < n_; c += e_)
+        element_hits_[StorageElement(static_cast<std::size_t>(r) * n_ + c)] = 0;
+}
+
+void GridMap::ClearStorageCol(int c) {
+    for (int r = 0; r < n_; ++r) ResetField(static_cast<std::size_t>(r) * n_ + c);
+    for (int r = 0; r < n_; r += e_)
+        element_hits_[StorageElement(static_cast<std::size_t>(r) * n_ + c)] = 0;
+}
+
+void GridMap::Clear() {
+    std::fill(fields_.begin(), fields_.end(), Field{});
+    std::fill(hits_.begin(), hits_.end(), 0);
+    std::fill(passes_.begin(), passes_.end(), 0);
+    std::fill(element_hits_.begin(), element_hits_.end(), 0);
+    parent_.clear();
+    object_element_.clear();
+    row0_ = 0;
+    col0_ = 0;
+}
+
+// Puts (x, y) in the centre element: the map's elements are aligned to whole world elements.
+void GridMap::Place(double x, double y) {
+    const double elem = res_ * e_;
+    const int half = (n_ / e_) / 2;  // elements before the centre element
+    ox_ = (std::floor(x / elem) - half) * elem;
+    oy_ = (std::floor(y / elem) - half) * elem;
+    placed_ = true;
+}
+
+int GridMap::Recentre(double x, double y) {
+    if (!placed_) {
+        Place(x, y);
+        return 0;
+    }
+    const double elem = res_ * e_;
+    const int half = (n_ / e_) / 2;
+    const double margin = config_.map.centre_margin;
+    // The centre area: the centre element grown by the margin on every side.
+    const double cx0 = ox_ + half * elem - margin;
+    const double cy0 = oy_ + half * elem - margin;
+    const double cx1 = cx0 + elem + 2.0 * margin;
+    const double cy1 = cy0 + elem + 2.0 * margin;
+    if (x >= cx0 && x < cx1 && y >= cy0 && y < cy1) return 0;
+    const int dx = static_cast<int>(std::floor((x - (ox_ + half * elem)) / elem));
+    const int dy = static_cast<int>(std::floor((y - (oy_ + half * elem)) / elem));
+    const int elements = n_ / e_;
+    if (std::abs(dx) >= elements || std::abs(dy) >= elements) {  // a jump: start afresh
+        Clear();
+        Place(x, y);
+        return std::max(std::abs(dx), std::abs(dy));
+    }
+    // Scroll by dx, dy elements: the fields that wrap around are cleared (modulo arithmetic).
+    for (int k = 0; k < std::abs(dx) * e_; ++k) {
+        if (dx > 0) {
+            ClearStorageCol(col0_);
+            col0_ = (col0_ + 1) % n_;
+        } else {
+            col0_ = (col0_ + n_ - 1) % n_;
+            ClearStorageCol(col0_);
+        }
+    }
+    for (int k = 0; k < std::abs(dy) * e_; ++k) {
+        if (dy > 0) {
+            ClearStorageRow(row0_);
+            row0_ = (row0_ + 1) % n_;
+        } else {
+            row0_ = (row0_ + n_ - 1) % n_;
+            ClearStorageRow(row0_);
+        }
+    }
+    ox_ += dx * elem;
+    oy_ += dy * elem;
+    return std::max(std::abs(dx), std::abs(dy));
+}
+
+std::int32_t GridMap::NewObject(std::int64_t element) {
+    const auto id = static_cast<std::int32_t>(parent_.size());
+    parent_.push_back(id);
+    object_element_.push_back(element);
+    return id;
+}
+
+std::int32_t GridMap::Find(std::int32_t a) const {
+    while (parent_[static_cast<std::size_t>(a)] != a) {
+        parent_[static_cast<std::size_t>(a)] =
+            parent_[static_cast<std::size_t>(parent_[static_cast<std::size_t>(a)])];
+        a = parent_[static_cast<std::size_t>(a)];
+    }
+    return a;
+}
+
+std::int32_t GridMap::Root(std::int32_t object) const { return object < 0 ? -1 : Find(object); }
+
+void GridMap::Join(std::int32_t a, std::int32_t b) {
+    const std::int32_t ra = Find(a);
+    const std::int32_t rb = Find(b);
+    if (ra == rb) return;
+    if (object_element_[static_cast<std::size_t>(ra)] !=
+        object_element_[static_cast<std::size_t>(rb)]) {
+        return;  // merging stays within one element
+    }
+    parent_[static_cast<std::size_t>(std::max(ra, rb))] = std::min(ra, rb);
+}
+
+std::size_t GridMap::Bytes() const {
+    return fields_.size() * sizeof(Field) +
+           (hits_.size() + passes_.size()) * sizeof(std::uint16_t) + element_hits_.size() +
+           parent_.capacity() * sizeof(std::int32_t) +
+           object_element_.capacity() * sizeof(std::int64_t) + cells_.capacity() * 64;
+}
+
+}  // namespace undergrowth::memory

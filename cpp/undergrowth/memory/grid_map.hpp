@@ -1,0 +1,210 @@
+// The short-term memory (paper Sec. VI): a robot-centred grid map whose axes are the world's,
+// scrolled by whole elements so the robot stays in the centre, storing per field the ground
+// (elevation, slope, roughness), obstacle parts grouped into objects, and voxel penetration
+// statistics (the paper's future work).
+//
+// Indexing: a field index (row, col) counts from cell [0, 0] at Origin(): row along world y,
+// col along world x, Resolution() [m] per field. Storage is a circular buffer: scrolling moves
+// the origin by whole elements and clears only the rows or columns that wrap around.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <unordered_map>
+#include <vector>
+
+#include "undergrowth/core/config.hpp"
+#include "undergrowth/core/types.hpp"
+#include "undergrowth/core/views.hpp"
+
+namespace undergrowth::memory {
+
+/// (row, col) of a field: row along world y, col along world x.
+struct Index {
+    int row = 0;
+    int col = 0;
+};
+
+/// The four kinds of structure a field keeps apart (paper Sec. VI-B: traversable and obstacle
+/// structure are never merged, and stack as separate objects in one field).
+enum class Slot : std::uint8_t {
+    kVegetation = 0,  ///< traversable structure: VEGETATION
+    kSolid = 1,       ///< ground-contact obstacles: TACTILE, INSURMOUNTABLE, STEP
+    kNegative = 2,    ///< NEGATIVE
+    kOverhang = 3,    ///< OVERHANGING and HARMLESS_OVERHANG
+};
+constexpr int kSlots = 4;
+Slot SlotOf(Obstacle o);
+
+/// What a field knows of the load-bearing ground.
+struct GroundInfo {
+    float elevation = std::numeric_limits<float>::quiet_NaN();  ///< [m] world z
+    float slope = std::numeric_limits<float>::quiet_NaN();      ///< [rad] along the columns seen
+    float roughness = std::numeric_limits<float>::quiet_NaN();  ///< [m^2] variance
+    float stamp = 0.0F;                                         ///< [s] last update
+    std::uint16_t scans = 0;                                    ///< scans that saw it
+};
+
+/// One object's share of a field in one slot.
+struct ObjectPart {
+    float bottom = 0.0F;       ///< [m] height over ground of its lowest return
+    float top = 0.0F;          ///< [m] height over ground of its highest return
+    float stamp = 0.0F;        ///< [s] last observation
+    std::int32_t object = -1;  ///< object id; -1: the slot is empty
+    std::uint32_t frame = 0;   ///< frame counter of the last observation
+    std::uint16_t hits = 0;    ///< returns seen in it, all scans (saturating)
+    Obstacle type = Obstacle::kNone;
+
+    bool Empty() const { return object < 0; }
+};
+
+struct Field {
+    GroundInfo ground;
+    std::array<ObjectPart, kSlots> parts;
+    bool Known() const {
+        if (ground.scans > 0) return true;
+        for (const ObjectPart& p : parts) {
+            if (!p.Empty()) return true;
+        }
+        return false;
+    }
+};
+
+/// One analysed frame in world coordinates, as the map takes it (all arrays of length n).
+struct MapFrame {
+    const float* xyz = nullptr;  ///< (n, 3) row-major world points [m]
+    std::size_t n = 0;
+    const std::uint8_t* label = nullptr;     ///< PointClass
+    const std::uint8_t* obstacle = nullptr;  ///< Obstacle
+    const std::int32_t* cluster = nullptr;   ///< per-frame cluster ids, -1 none
+    const float* height = nullptr;           ///< [m] over the load-bearing surface
+    const float* slope = nullptr;            ///< [rad] surface slope at ground points, NaN else
+    const float* roughness = nullptr;        ///< [m^2] at ground points, NaN else
+    Vec3 sensor;                             ///< [m] world sensor origin
+    double stamp = 0.0;                      ///< [s]
+};
+
+/// Per-frame accumulation of the returns that fall into one field (internal to GridMap).
+struct FrameCell {
+    struct Part {
+        float lo = std::numeric_limits<float>::infinity();
+        float hi = -std::numeric_limits<float>::infinity();
+        int count = 0;
+        Obstacle type = Obstacle::kNone;
+        std::int32_t cluster = -1;
+    };
+    double z = 0.0;
+    double slope = 0.0;
+    double rough = 0.0;
+    int ground = 0;
+    int slopes = 0;
+    int roughs = 0;
+    std::array<Part, kSlots> parts;
+    bool touched = false;
+};
+
+/// What the behaviours see of a field: its worst part after the vegetation estimate.
+struct FieldSummary {
+    bool known = false;
+    Obstacle type = Obstacle::kNone;  ///< effective type of the worst part
+    float rating = 0.0F;              ///< max of the parts' ratings and the ground's
+    float vegetation = std::numeric_limits<float>::quiet_NaN();  ///< estimate of the worst part
+    float permeability = std::numeric_limits<float>::quiet_NaN();
+    float top = std::numeric_limits<float>::quiet_NaN();  ///< [m] over ground, worst part
+    std::int32_t object = -1;
+};
+
+class GridMap {
+public:
+    /// Throws std::invalid_argument on an invalid configuration.
+    explicit GridMap(const Config& config);
+
+    // ---- geometry ------------------------------------------------------------------------
+    int Size() const { return n_; }             ///< fields per side
+    double Resolution() const { return res_; }  ///< [m] field side
+    int ElementFields() const { return e_; }
+    Vec3 Origin() const { return {ox_, oy_, 0.0}; }  ///< [m] world (x, y) of cell [0, 0]'s corner
+    bool Placed() const { return placed_; }
+    /// The field holding world (x, y); false (idx untouched) outside the map.
+    bool IndexOf(double x, double y, Index* idx) const;
+    /// [m] world (x, y) of the centre of a field.
+    Vec3 CentreOf(Index idx) const;
+    const Field& At(Index idx) const { return fields_[Storage(idx)]; }
+
+    // ---- scrolling (VI-A) ----------------------------------------------------------------
+    /// Keeps world (x, y) in the centre area; scrolls by whole elements when it leaves it.
+    /// A jump farther than the map clears it. Returns the elements scrolled (0: none).
+    int Recentre(double x, double y);
+    void Clear();
+
+    // ---- filling (VI-B) and voxel statistics ---------------------------------------------
+    void Insert(const MapFrame& frame);
+
+    // ---- reading ---------------------------------------------------------------------------
+    FieldSummary Summary(Index idx) const;
+    /// Voxel counters of a field, voxel k covering [k, k + 1) voxel sizes over its ground.
+    std::uint16_t VoxelHits(Index idx, int k) const { return hits_[Storage(idx) * vox_ + k]; }
+    std::uint16_t VoxelPasses(Index idx, int k) const { return passes_[Storage(idx) * vox_ + k]; }
+    int Voxels() const { return vox_; }
+    double VoxelSize() const { return vsize_; }
+    /// The object id after merging (union-find root), -1 for -1.
+    std::int32_t Root(std::int32_t object) const;
+    /// Memory held by the map [bytes].
+    std::size_t Bytes() const;
+
+private:
+    using Cell = FrameCell;
+
+    std::size_t Storage(Index idx) const {
+        const int r = (idx.row + row0_) % n_;
+        const int c = (idx.col + col0_) % n_;
+        return static_cast<std::size_t>(r) * n_ + static_cast<std::size_t>(c);
+    }
+    /// World element of a field, packed: objects merge only inside one element (VI-B).
+    std::int64_t ElementOf(Index idx) const;
+    std::size_t StorageElement(std::size_t s) const;
+    void ClearStorageRow(int r);
+    void ClearStorageCol(int c);
+    void ResetField(std::size_t s);
+    void Place(double x, double y);
+
+    void Accumulate(const MapFrame& frame);
+    void UpdateGround(std::size_t s, const Cell& cell, double stamp);
+    void UpdateParts(Index idx, std::size_t s, const Cell& cell, double stamp);
+    void GroupWithNeighbours(Index idx, int slot);
+    std::int32_t NewObject(std::int64_t element);
+    void Join(std::int32_t a, std::int32_t b);
+    std::int32_t Find(std::int32_t a) const;
+    void AddHit(std::size_t s, float height);
+    void TracePasses(const MapFrame& frame);
+    void TraceBeam(const Vec3& from, const Vec3& to);
+    void CountPass(Index idx, float z0, float z1);
+    float Vegetation(const Field& f, int slot, std::size_t s, float* permeability) const;
+
+    Config config_;
+    int n_ = 200;
+    int e_ = 5;
+    double res_ = 0.2;
+    double ox_ = 0.0;
+    double oy_ = 0.0;
+    int row0_ = 0;  // storage row of field row 0
+    int col0_ = 0;
+    bool placed_ = false;
+    int vox_ = 10;
+    double vsize_ = 0.2;
+    std::uint32_t frame_ = 0;
+
+    std::vector<Field> fields_;
+    std::vector<std::uint16_t> hits_;  // voxel counters, Storage * vox_ + k
+    std::vector<std::uint16_t> passes_;
+    std::vector<std::uint8_t> element_hits_;    // per storage element: any voxel hit
+    mutable std::vector<std::int32_t> parent_;  // object forest
+    std::vector<std::int64_t> object_element_;  // element of each object (merging stays inside)
+
+    std::vector<Cell> cells_;  // per storage field, this frame
+    std::vector<std::size_t> touched_;
+    std::unordered_map<std::int64_t, std::int32_t> cluster_objects_;
+};
+
+}  // namespace undergrowth::memory

@@ -1,0 +1,176 @@
+// Filling the map (paper Sec. VI-B).
+//
+// Newer evidence updates older as follows. Ground: the first scan sets a field's elevation,
+// slope and roughness; each later scan moves them by map.ground_update towards its own
+// (exponential update). Obstacle parts: a slot keeps the union of all evidence, lowest bottom
+// and highest top, and the most severe type seen; returns accumulate in `hits`. Flexible or
+// solid is then decided afresh whenever the map is read, from the scans' verdict and the voxel
+// statistics together (see Summary), so a bush that beams keep passing turns from TACTILE to
+// VEGETATION as the passes accumulate, and a "grass" that never lets a beam through turns
+// TACTILE.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "undergrowth/memory/grid_map.hpp"
+
+namespace undergrowth::memory {
+
+namespace {
+
+std::uint16_t Saturate(int v) { return static_cast<std::uint16_t>(std::min(v, 65535)); }
+
+}  // namespace
+
+void GridMap::Accumulate(const MapFrame& f) {
+    cells_.resize(fields_.size());
+    for (std::size_t i = 0; i < f.n; ++i) {
+        const float* p = f.xyz + 3 * i;
+        Index idx;
+        if (!std::isfinite(p[0]) || !IndexOf(p[0], p[1], &idx)) continue;
+        const auto label = static_cast<PointClass>(f.label[i]);
+        const auto obstacle = static_cast<Obstacle>(f.obstacle[i]);
+        if (label == PointClass::kUnknown) continue;
+        const std::size_t s = Storage(idx);
+        Cell& cell = cells_[s];
+        if (!cell.touched) {
+            cell.touched = true;
+            touched_.push_back(s);
+        }
+        if (obstacle == Obstacle::kNone && label == PointClass::kGround) {
+            cell.z += p[2];
+            ++cell.ground;
+            if (std::isfinite(f.slope[i])) {
+                cell.slope += f.slope[i];
+                ++cell.slopes;
+            }
+            if (std::isfinite(f.roughness[i])) {
+                cell.rough += f.roughness[i];
+                ++cell.roughs;
+            }
+            continue;
+        }
+        if (obstacle == Obstacle::kNone) continue;
+        Cell::Part& part = cell.parts[static_cast<int>(SlotOf(obstacle))];
+        part.lo = std::min(part.lo, f.height[i]);
+        part.hi = std::max(part.hi, f.height[i]);
+        ++part.count;
+        if (Severity(obstacle) > Severity(part.type)) part.type = obstacle;
+        if (part.cluster < 0) part.cluster = f.cluster[i];
+    }
+}
+
+void GridMap::UpdateGround(std::size_t s, const Cell& cell, double stamp) {
+    if (cell.ground == 0) return;
+    GroundInfo& g = fields_[s].ground;
+    const auto z = static_cast<float>(cell.z / cell.ground);
+    const float w = g.scans == 0 ? 1.0F : static_cast<float>(config_.map.ground_update);
+    auto blend = [w](float old, float now) {
+        return std::isfinite(old) ? old + w * (now - old) : now;
+    };
+    g.elevation = blend(g.elevation, z);
+    if (cell.slopes > 0) g.slope = blend(g.slope, static_cast<float>(cell.slope / cell.slopes));
+    if (cell.roughs > 0) {
+        g.roughness = blend(g.roughness, static_cast<float>(cell.rough / cell.roughs));
+    }
+    g.stamp = static_cast<float>(stamp);
+    g.scans = Saturate(g.scans + 1);
+}
+
+void GridMap::UpdateParts(Index idx, std::size_t s, const Cell& cell, double stamp) {
+    const std::int64_t element = ElementOf(idx);
+    for (int k = 0; k < kSlots; ++k) {
+        const Cell::Part& seen = cell.parts[k];
+        if (seen.count == 0) continue;
+        // Fields of one cluster of one scan are always grouped (within an element).
+        std::int32_t object = -1;
+        if (seen.cluster >= 0) {
+            const std::int64_t key = (static_cast<std::int64_t>(seen.cluster) << 40) ^ element;
+            auto [it, fresh] = cluster_objects_.try_emplace(key, -1);
+            if (fresh) it->second = NewObject(element);
+            object = it->second;
+        } else {
+            object = NewObject(element);
+        }
+        ObjectPart& part = fields_[s].parts[k];
+        if (part.Empty()) {
+            part.object = object;
+            part.bottom = seen.lo;
+            part.top = seen.hi;
+            part.type = seen.type;
+            part.hits = 0;
+        } else {
+            Join(part.object, object);
+            part.bottom = std::min(part.bottom, seen.lo);
+            part.top = std::max(part.top, seen.hi);
+            if (Severity(seen.type) > Severity(part.type)) part.type = seen.type;
+        }
+        part.hits = Saturate(part.hits + seen.count);
+        part.stamp = static_cast<float>(stamp);
+        part.frame = frame_;
+        GroupWithNeighbours(idx, k);
+    }
+}
+
+// Neighbouring fields of different scans are grouped if their obstacle characteristics agree:
+// the same slot and the same type, inside the same element.
+void GridMap::GroupWithNeighbours(Index idx, int slot) {
+    const ObjectPart& me = At(idx).parts[slot];
+    const std::int64_t element = ElementOf(idx);
+    for (int dr = -1; dr <= 1; ++dr) {
+        for (int dc = -1; dc <= 1; ++dc) {
+            const Index nb{idx.row + dr, idx.col + dc};
+            if ((dr == 0 && dc == 0) || nb.row < 0 || nb.col < 0 || nb.row >= n_ || nb.col >= n_ ||
+                ElementOf(nb) != element) {
+                continue;
+            }
+            const ObjectPart& other = At(nb).parts[slot];
+            if (!other.Empty() && other.frame != frame_ && other.type == me.type) {
+                Join(me.object, other.object);
+            }
+        }
+    }
+}
+
+void GridMap::AddHit(std::size_t s, float height) {
+    const int k = static_cast<int>(std::floor(height / vsize_));
+    if (k < 0 || k >= vox_) return;
+    std::uint16_t& h = hits_[s * vox_ + k];
+    if (h == 65535) {  // keep the ratio when a counter saturates
+        h /= 2;
+        passes_[s * vox_ + k] /= 2;
+    }
+    ++h;
+    element_hits_[StorageElement(s)] = 1;
+}
+
+void GridMap::Insert(const MapFrame& frame) {
+    if (!placed_) Recentre(frame.sensor.x, frame.sensor.y);
+    ++frame_;
+    cluster_objects_.clear();
+    Accumulate(frame);
+    for (std::size_t s : touched_) {
+        const Cell& cell = cells_[s];
+        const int sr = static_cast<int>(s / n_);
+        const int sc = static_cast<int>(s % n_);
+        const Index idx{(sr - row0_ + n_) % n_, (sc - col0_ + n_) % n_};
+        UpdateGround(s, cell, frame.stamp);
+        UpdateParts(idx, s, cell, frame.stamp);
+    }
+    for (std::size_t s : touched_) cells_[s] = Cell{};
+    touched_.clear();
+    // Voxel statistics: returns above the ground end in a voxel, beams before them pass.
+    const float band = static_cast<float>(config_.scan.ground_band);
+    for (std::size_t i = 0; i < frame.n; ++i) {
+        const float* p = frame.xyz + 3 * i;
+        Index idx;
+        if (!std::isfinite(p[0]) || !IndexOf(p[0], p[1], &idx)) continue;
+        const GroundInfo& g = At(idx).ground;
+        if (!std::isfinite(g.elevation)) continue;
+        const float h = p[2] - g.elevation;
+        if (h > band) AddHit(Storage(idx), h);
+    }
+    TracePasses(frame);
+}
+
+}  // namespace undergrowth::memory

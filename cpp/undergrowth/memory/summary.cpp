@@ -1,0 +1,89 @@
+// Reading the map: the vegetation estimate of a part and the summary of a field.
+//
+// The rule that combines the scans' verdict with the voxel statistics (documented in the
+// README): for a part in slot k with its voxels over [bottom, top], n = hits + passes there and
+// p = passes / n. With s = 1 for the vegetation slot and 0 for the solid slot (the scans'
+// verdict) and w = map.scan_weight,
+//     vegetation = (w s + n min(1, p / map.permeable_share)) / (w + n).
+// A part is flexible when vegetation >= 0.5: vegetation parts that beams never pass turn
+// TACTILE, TACTILE parts that beams keep passing turn VEGETATION. Critical types never change:
+// the paper keeps overhangs and insurmountable structure critical even if flexible.
+#include <algorithm>
+#include <cmath>
+
+#include "undergrowth/memory/grid_map.hpp"
+
+namespace undergrowth::memory {
+namespace {
+
+float RateType(Obstacle o, float top, const Config& c) {
+    if (IsCritical(o)) return 1.0F;
+    const float rel = std::min(1.0F, std::max(0.0F, top / static_cast<float>(c.vehicle.height)));
+    if (o == Obstacle::kVegetation) return 0.10F + 0.35F * rel;
+    if (o == Obstacle::kTactile) return 0.50F + 0.45F * rel;
+    return 0.0F;
+}
+
+float RateGround(const GroundInfo& g, const Config& c) {
+    if (g.scans == 0) return 0.0F;
+    const float rough = std::isfinite(g.roughness)
+                            ? std::sqrt(g.roughness) / static_cast<float>(c.rating.roughness_ref)
+                            : 0.0F;
+    const float slope =
+        std::isfinite(g.slope)
+            ? std::abs(std::tan(g.slope)) / static_cast<float>(std::tan(c.vehicle.ClimbLimit()))
+            : 0.0F;
+    return 0.49F * std::min(1.0F, std::max(rough, slope));
+}
+
+}  // namespace
+
+float GridMap::Vegetation(const Field& f, int slot, std::size_t s, float* permeability) const {
+    const ObjectPart& part = f.parts[slot];
+    const int k0 = std::max(0, static_cast<int>(std::floor(std::max(part.bottom, 0.0F) / vsize_)));
+    const int k1 = std::min(vox_ - 1, static_cast<int>(std::floor(part.top / vsize_)));
+    double hits = 0.0;
+    double passes = 0.0;
+    for (int k = k0; k <= k1; ++k) {
+        hits += hits_[s * vox_ + k];
+        passes += passes_[s * vox_ + k];
+    }
+    const double n = hits + passes;
+    *permeability = n > 0.0 ? static_cast<float>(passes / n) : std::nanf("");
+    const double verdict = slot == static_cast<int>(Slot::kVegetation) ? 1.0 : 0.0;
+    const double flexible = n > 0.0 ? std::min(1.0, passes / n / config_.map.permeable_share) : 0.0;
+    const double w = config_.map.scan_weight;
+    return static_cast<float>((w * verdict + n * flexible) / std::max(1e-9, w + n));
+}
+
+FieldSummary GridMap::Summary(Index idx) const {
+    FieldSummary out;
+    const std::size_t s = Storage(idx);
+    const Field& f = fields_[s];
+    out.known = f.Known();
+    if (!out.known) return out;
+    out.rating = RateGround(f.ground, config_);
+    for (int k = 0; k < kSlots; ++k) {
+        const ObjectPart& part = f.parts[k];
+        if (part.Empty()) continue;
+        float permeability = std::nanf("");
+        float vegetation = std::nanf("");
+        Obstacle type = part.type;
+        if (k == static_cast<int>(Slot::kVegetation) ||
+            (k == static_cast<int>(Slot::kSolid) && type == Obstacle::kTactile)) {
+            vegetation = Vegetation(f, k, s, &permeability);
+            type = vegetation >= 0.5F ? Obstacle::kVegetation : Obstacle::kTactile;
+        }
+        out.rating = std::max(out.rating, RateType(type, part.top, config_));
+        if (Severity(type) > Severity(out.type)) {
+            out.type = type;
+            out.vegetation = vegetation;
+            out.permeability = permeability;
+            out.top = part.top;
+            out.object = Find(part.object);
+        }
+    }
+    return out;
+}
+
+}  // namespace undergrowth::memory

@@ -1,0 +1,272 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "map_helpers.hpp"
+#include "undergrowth/memory/layers.hpp"
+
+namespace undergrowth::memory {
+namespace {
+
+using testing::FrameBuilder;
+using testing::PartAt;
+using testing::SummaryAt;
+
+std::vector<float> LayerOf(const GridMap& m, const char* name) {
+    std::vector<float> out(static_cast<std::size_t>(m.Size() * m.Size()));
+    Layer(m, name, out.data());
+    return out;
+}
+
+TEST(GridMap, DefaultsAreRavonsAndSmall) {
+    GridMap m{Config()};
+    EXPECT_EQ(m.Size(), 200);
+    EXPECT_DOUBLE_EQ(m.Resolution(), 0.2);
+    EXPECT_EQ(m.ElementFields(), 5);
+    EXPECT_EQ(m.Voxels(), 10);
+    EXPECT_LT(m.Bytes(), 16u << 20U);
+}
+
+TEST(GridMap, PlacesTheRobotInTheCentreElementAlignedToWholeMetres) {
+    GridMap m{Config()};
+    m.Recentre(3.3, -7.9);
+    EXPECT_DOUBLE_EQ(m.Origin().x, 3.0 - 20.0);
+    EXPECT_DOUBLE_EQ(m.Origin().y, -8.0 - 20.0);
+    Index idx;
+    ASSERT_TRUE(m.IndexOf(3.3, -7.9, &idx));
+    EXPECT_EQ(idx.col / 5, 20);
+    EXPECT_EQ(idx.row / 5, 20);
+    EXPECT_FALSE(m.IndexOf(-17.01, 0.0, &idx));
+    EXPECT_TRUE(m.IndexOf(-16.99, -27.99, &idx));
+}
+
+TEST(GridMap, NoOscillationWhenTheRobotDithersAtTheBorder) {
+    GridMap m{Config()};
+    m.Recentre(0.5, 0.5);
+    const Vec3 origin = m.Origin();
+    for (int k = 0; k < 20; ++k) {
+        EXPECT_EQ(m.Recentre(k % 2 ? 1.05 : 0.95, 0.5), 0);  // inside the 1.2 m centre area
+    }
+    EXPECT_DOUBLE_EQ(m.Origin().x, origin.x);
+    EXPECT_EQ(m.Recentre(1.15, 0.5), 1);  // beyond the 0.1 m margin: one element
+    EXPECT_DOUBLE_EQ(m.Origin().x, origin.x + 1.0);
+    EXPECT_EQ(m.Recentre(1.05, 0.5), 0);  // back inside the new centre area's margin
+}
+
+TEST(GridMap, ScrollKeepsWhatStaysInsideAndWrapsModulo) {
+    GridMap m{Config()};
+    m.Recentre(0.0, 0.0);
+    FrameBuilder f;
+    f.Ground(5.1, 5.1, 0.25).Object(5.3, 5.1, 1.0, Obstacle::kInsurmountable, 1);
+    m.Insert(f.Frame());
+    // Drive 60 m east in 1 m steps and back: the storage offset wraps around more than once.
+    for (int k = 1; k <= 12; ++k) m.Recentre(1.0 * k, 0.0);
+    EXPECT_EQ(SummaryAt(m, 5.3, 5.1).type, Obstacle::kInsurmountable);  // still inside
+    for (int k = 13; k <= 60; ++k) m.Recentre(1.0 * k, 0.0);
+    EXPECT_FALSE(SummaryAt(m, 45.3, 5.1).known);  // fields that wrapped were cleared
+    for (int k = 59; k >= 0; --k) m.Recentre(1.0 * k, 0.0);
+    EXPECT_FALSE(SummaryAt(m, 5.3, 5.1).known);  // it left the map on the way: forgotten
+}
+
+TEST(GridMap, MovedInStepsEqualsBuiltDirectlyOnTheOverlap) {
+    FrameBuilder f;
+    for (int i = -30; i <= 30; ++i) {
+        for (int j = -30; j <= 30; j += 3) f.Ground(0.37 * i, 0.41 * j, 0.01 * i);
+        f.Object(0.37 * i, 3.0, 0.5 + 0.01 * i, i % 2 ? Obstacle::kTactile : Obstacle::kVegetation,
+                 i);
+    }
+    GridMap stepped{Config()};
+    stepped.Recentre(0.0, 0.0);
+    stepped.Insert(f.Frame());
+    for (int k = 1; k <= 7; ++k) stepped.Recentre(0.9 * k, -0.8 * k);
+    GridMap direct{Config()};
+    direct.Recentre(0.9 * 7, -0.8 * 7);
+    ASSERT_DOUBLE_EQ(stepped.Origin().x, direct.Origin().x);
+    ASSERT_DOUBLE_EQ(stepped.Origin().y, direct.Origin().y);
+    direct.Insert(f.Frame());
+    for (const char* layer : {"elevation", "obstacle", "rating", "top", "known"}) {
+        const auto a = LayerOf(stepped, layer);
+        const auto b = LayerOf(direct, layer);
+        for (std::size_t k = 0; k < a.size(); ++k) {
+            if (std::isnan(a[k])) {
+                EXPECT_TRUE(std::isnan(b[k])) << layer << " " << k;
+            } else {
+                EXPECT_EQ(a[k], b[k]) << layer << " " << k;
+            }
+        }
+    }
+}
+
+TEST(GridMap, AJumpLongerThanTheMapClearsIt) {
+    GridMap m{Config()};
+    m.Recentre(0.0, 0.0);
+    FrameBuilder f;
+    f.Object(2.0, 2.0, 1.0, Obstacle::kTactile, 0);
+    m.Insert(f.Frame());
+    EXPECT_GT(m.Recentre(500.0, 0.0), 0);
+    for (float v : LayerOf(m, "known")) EXPECT_EQ(v, 0.0F);
+    EXPECT_DOUBLE_EQ(m.Origin().x, 480.0);
+}
+
+TEST(GridMap, NewerGroundEvidenceUpdatesOlder) {
+    GridMap m{Config()};
+    FrameBuilder a;
+    a.Ground(1.1, 1.1, 0.5);
+    m.Insert(a.Frame());
+    Index idx;
+    ASSERT_TRUE(m.IndexOf(1.1, 1.1, &idx));
+    EXPECT_FLOAT_EQ(m.At(idx).ground.elevation, 0.5F);  // the first scan sets it
+    FrameBuilder b;
+    b.Ground(1.1, 1.1, 1.5);
+    m.Insert(b.Frame());
+    EXPECT_NEAR(m.At(idx).ground.elevation, 0.5F + 0.3F * 1.0F, 1e-6F);  // then 30 % per scan
+    EXPECT_EQ(m.At(idx).ground.scans, 2);
+}
+
+TEST(GridMapGrouping, FieldsOfOneClusterOfOneScanAreOneObject) {
+    GridMap m{Config()};
+    m.Recentre(0.5, 0.5);
+    FrameBuilder f;
+    f.Object(2.1, 2.1, 1.0, Obstacle::kTactile, 4)
+        .Object(2.5, 2.1, 1.0, Obstacle::kTactile, 4)
+        .Object(2.9, 2.9, 1.0, Obstacle::kTactile, 4);  // not even neighbours
+    m.Insert(f.Frame());
+    const auto a = SummaryAt(m, 2.1, 2.1).object;
+    EXPECT_GE(a, 0);
+    EXPECT_EQ(SummaryAt(m, 2.5, 2.1).object, a);
+    EXPECT_EQ(SummaryAt(m, 2.9, 2.9).object, a);
+}
+
+TEST(GridMapGrouping, MergingStaysWithinOneElement) {
+    GridMap m{Config()};
+    m.Recentre(0.5, 0.5);
+    FrameBuilder f;
+    f.Object(2.9, 2.1, 1.0, Obstacle::kTactile, 4).Object(3.1, 2.1, 1.0, Obstacle::kTactile, 4);
+    m.Insert(f.Frame());
+    EXPECT_NE(SummaryAt(m, 2.9, 2.1).object, SummaryAt(m, 3.1, 2.1).object);
+}
+
+TEST(GridMapGrouping, NeighboursFromDifferentScansGroupWhenTheyAgree) {
+    GridMap m{Config()};
+    m.Recentre(0.5, 0.5);
+    FrameBuilder a;
+    a.Object(2.1, 2.1, 1.0, Obstacle::kTactile, 0).Object(2.1, 2.7, 1.0, Obstacle::kTactile, 1);
+    m.Insert(a.Frame());
+    EXPECT_NE(SummaryAt(m, 2.1, 2.1).object, SummaryAt(m, 2.1, 2.7).object);  // two clusters
+    FrameBuilder b;
+    b.Object(2.3, 2.1, 1.0, Obstacle::kTactile, 0)             // agrees with its neighbour: grouped
+        .Object(2.3, 2.7, 1.0, Obstacle::kInsurmountable, 1);  // disagrees: not grouped
+    m.Insert(b.Frame());
+    EXPECT_EQ(SummaryAt(m, 2.3, 2.1).object, SummaryAt(m, 2.1, 2.1).object);
+    EXPECT_NE(SummaryAt(m, 2.3, 2.7).object, SummaryAt(m, 2.1, 2.7).object);
+}
+
+TEST(GridMapGrouping, TraversableAndObstacleStructureNeverMergeAndStackInOneField) {
+    GridMap m{Config()};
+    m.Recentre(0.5, 0.5);
+    FrameBuilder a;
+    a.Ground(2.1, 2.1).Object(2.1, 2.1, 0.4, Obstacle::kVegetation, 0);
+    m.Insert(a.Frame());
+    FrameBuilder b;
+    b.Object(2.3, 2.1, 0.4, Obstacle::kTactile, 0)          // neighbour, other kind: never merged
+        .Object(2.1, 2.1, 1.2, Obstacle::kOverhanging, 1);  // above the grass in the same field
+    m.Insert(b.Frame());
+    EXPECT_NE(PartAt(m, 2.3, 2.1, Slot::kSolid).object, -1);
+    EXPECT_NE(m.Root(PartAt(m, 2.3, 2.1, Slot::kSolid).object),
+              m.Root(PartAt(m, 2.1, 2.1, Slot::kVegetation).object));
+    const ObjectPart& grass = PartAt(m, 2.1, 2.1, Slot::kVegetation);
+    const ObjectPart& branch = PartAt(m, 2.1, 2.1, Slot::kOverhang);
+    ASSERT_FALSE(grass.Empty());
+    ASSERT_FALSE(branch.Empty());
+    EXPECT_NE(m.Root(grass.object), m.Root(branch.object));
+    EXPECT_FLOAT_EQ(branch.bottom, 1.2F);
+    EXPECT_FLOAT_EQ(grass.top, 0.4F);
+    EXPECT_EQ(SummaryAt(m, 2.1, 2.1).type, Obstacle::kOverhanging);  // the worst part
+}
+
+TEST(GridMapVoxels, ABeamThroughAKnownColumnCountsPassesAndItsHit) {
+    GridMap m{Config()};
+    m.Recentre(0.5, 0.1);
+    FrameBuilder ground;
+    for (double x = 0.1; x < 4.0; x += 0.2) ground.Ground(x, 0.1, 0.0);
+    // One return high up in each element along the way, so the trace enters them.
+    for (double x = 0.5; x < 4.0; x += 1.0) ground.Object(x, 0.1, 1.5, Obstacle::kTactile, 0);
+    m.Insert(ground.Frame());  // (its own beams, from the default sensor, pass too)
+    auto passes_now = [&m](double x, int k) {
+        Index idx;
+        m.IndexOf(x, 0.1, &idx);
+        return static_cast<int>(m.VoxelPasses(idx, k));
+    };
+    std::vector<int> before;
+    for (int col = 0; col < 16; ++col) {
+        for (int k = 0; k < m.Voxels(); ++k) before.push_back(passes_now(0.1 + 0.2 * col, k));
+    }
+    Index end;
+    ASSERT_TRUE(m.IndexOf(3.05, 0.1, &end));
+    const int hits_before = m.VoxelHits(end, 2);
+    FrameBuilder beam;  // a level beam 0.5 m up, from x = 0.05 to a return at x = 3.05
+    beam.sensor = {0.05, 0.1, 0.5};
+    beam.Object(3.05, 0.1, 0.5, Obstacle::kTactile, 3);
+    m.Insert(beam.Frame());
+    for (int col = 0; col < 16; ++col) {  // fields x in [0, 3.0): one pass each, in voxel 2
+        for (int k = 0; k < m.Voxels(); ++k) {
+            const int added = passes_now(0.1 + 0.2 * col, k) - before[col * m.Voxels() + k];
+            const int expected = col < 15 && k == 2 ? 1 : 0;  // the return's own field: a hit
+            EXPECT_EQ(added, expected) << "x " << 0.1 + 0.2 * col << " voxel " << k;
+        }
+    }
+    EXPECT_EQ(m.VoxelHits(end, 2), hits_before + 1);
+}
+
+TEST(GridMapVoxels, BeamsPassingASolidTurnItIntoVegetationAndViceVersa) {
+    Config c;
+    GridMap m{c};
+    m.Recentre(0.5, 0.5);
+    FrameBuilder seen;
+    seen.Ground(3.1, 0.1).Ground(2.9, 0.1).Ground(6.1, 0.1).Object(
+        3.1, 0.1, 0.5, Obstacle::kTactile, 0);  // the scans called it TACTILE
+    m.Insert(seen.Frame());
+    EXPECT_EQ(SummaryAt(m, 3.1, 0.1).type, Obstacle::kTactile);
+    for (int k = 0; k < 60; ++k) {  // then 60 beams pass through it to the ground behind
+        FrameBuilder pass;
+        pass.sensor = {0.1, 0.1, 0.6};
+        pass.Ground(6.1, 0.1, 0.45);
+        m.Insert(pass.Frame());
+    }
+    const FieldSummary s = SummaryAt(m, 3.1, 0.1);
+    EXPECT_GT(s.permeability, 0.5F);
+    EXPECT_EQ(s.type, Obstacle::kVegetation);
+    EXPECT_LT(s.rating, 0.5F);
+}
+
+TEST(GridMapLayers, UnknownIsNanAndOccupancyFollowsRos) {
+    GridMap m{Config()};
+    m.Recentre(0.5, 0.5);
+    FrameBuilder f;
+    f.Ground(1.1, 1.1).Object(2.1, 1.1, 1.0, Obstacle::kInsurmountable, 0);
+    m.Insert(f.Frame());
+    const auto rating = LayerOf(m, "rating");
+    const auto known = LayerOf(m, "known");
+    std::vector<std::int8_t> occ(rating.size());
+    Occupancy(m, occ.data());
+    int unknown = 0;
+    for (std::size_t k = 0; k < rating.size(); ++k) {
+        if (known[k] == 0.0F) {
+            EXPECT_TRUE(std::isnan(rating[k]));
+            EXPECT_EQ(occ[k], -1);
+            ++unknown;
+        }
+    }
+    EXPECT_EQ(unknown, 200 * 200 - 2);
+    Index tree;
+    ASSERT_TRUE(m.IndexOf(2.1, 1.1, &tree));
+    EXPECT_EQ(occ[static_cast<std::size_t>(tree.row) * 200 + tree.col], 100);
+    Index free;
+    ASSERT_TRUE(m.IndexOf(1.1, 1.1, &free));
+    EXPECT_EQ(occ[static_cast<std::size_t>(free.row) * 200 + free.col], 0);
+    EXPECT_THROW(Layer(m, "colour", nullptr), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace undergrowth::memory
