@@ -130,4 +130,6 @@ def test_config_is_copied_into_the_analyzer():
 def test_dump_config_text_loads_back_to_the_defaults():
     data = yaml.safe_load(ug.Config().to_yaml_text())
     assert ug.Config.from_dict(data) == ug.Config()
-    assert set(data) == {"vehicle", "mount", "scan", "vegetation", "terrain", "cluster", "rating"}
+    assert set(data) == {
+        "vehicle", "mount", "scan", "vegetation", "terrain", "cluster", "rating", "map", "sensors"
+    }  # fmt: skip

@@ -119,13 +119,13 @@ class Pipeline:
         raises ValueError.
         """
         pts = as_points(points)
-        world_T_vehicle = as_pose(pose, "pose")
+        vehicle_pose = as_pose(pose, "pose")
         mount = None if sensor_pose is None else as_pose(sensor_pose, "sensor_pose")
         cols = None if column is None else as_columns(column, pts.shape[0])
         t = 0.1 * self._frames if stamp is None else float(stamp)
         if not np.isfinite(t):
             raise ValueError(f"stamp: must be finite, got {stamp}")
-        d = self._core.process(pts, world_T_vehicle, cols, mount, t)
+        d = self._core.process(pts, vehicle_pose, cols, mount, t)
         self._frames += 1
         res = ScanResult._from_core(d)
         return FrameResult(

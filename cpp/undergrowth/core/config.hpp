@@ -263,7 +263,8 @@ struct MapParams {
     double centre_margin = 0.1;    ///< [m] the centre area is one element plus this each side.
     double ground_update = 0.3;    ///< weight of the newest scan in a field's ground estimate.
     double voxel_size = 0.2;       ///< [m] height of one voxel of a field's column.
-    double trace_length = 6.0;     ///< [m] the last stretch of each beam traced through voxels.
+    double trace_length = 4.0;     ///< [m] the last stretch of each beam traced through voxels.
+    int trace_every = 4;           ///< every k-th beam (and its return) enters the voxels.
     double scan_weight = 20.0;     ///< [beams] weight of the scan's verdict against voxels.
     double permeable_share = 0.3;  ///< voxel pass share at which a structure is fully flexible.
 
@@ -297,6 +298,11 @@ struct MapParams {
         f(p.trace_length, NonNegative("trace_length", "m",
                                       "how much of each beam, back from its return, is traced "
                                       "through the voxels to count passes"));
+        f(p.trace_every, Between("trace_every", "",
+                                 "only every k-th beam and its return enter the voxel "
+                                 "statistics (k = 1: all); the ratio of passes to hits is what "
+                                 "counts, and a frame holds far more beams than it needs",
+                                 1.0, 1000.0));
         f(p.scan_weight, NonNegative("scan_weight", "beams",
                                      "weight of the scans' verdict in an object's vegetation "
                                      "estimate, in beams: the voxel statistics outweigh it once "

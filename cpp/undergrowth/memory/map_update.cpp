@@ -161,7 +161,8 @@ void GridMap::Insert(const MapFrame& frame) {
     touched_.clear();
     // Voxel statistics: returns above the ground end in a voxel, beams before them pass.
     const float band = static_cast<float>(config_.scan.ground_band);
-    for (std::size_t i = 0; i < frame.n; ++i) {
+    const auto every = static_cast<std::size_t>(config_.map.trace_every);
+    for (std::size_t i = 0; i < frame.n; i += every) {
         const float* p = frame.xyz + 3 * i;
         Index idx;
         if (!std::isfinite(p[0]) || !IndexOf(p[0], p[1], &idx)) continue;

@@ -113,7 +113,8 @@ void GridMap::TraceBeam(const Vec3& from, const Vec3& to) {
 
 void GridMap::TracePasses(const MapFrame& frame) {
     if (config_.map.trace_length <= 0.0) return;
-    for (std::size_t i = 0; i < frame.n; ++i) {
+    const auto every = static_cast<std::size_t>(config_.map.trace_every);
+    for (std::size_t i = 0; i < frame.n; i += every) {  // the same beams as the hits
         const float* p = frame.xyz + 3 * i;
         if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) continue;
         if (static_cast<PointClass>(frame.label[i]) == PointClass::kUnknown) continue;

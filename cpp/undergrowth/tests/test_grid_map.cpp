@@ -185,8 +185,14 @@ TEST(GridMapGrouping, TraversableAndObstacleStructureNeverMergeAndStackInOneFiel
     EXPECT_EQ(SummaryAt(m, 2.1, 2.1).type, Obstacle::kOverhanging);  // the worst part
 }
 
+Config EveryBeam() {
+    Config c;
+    c.map.trace_every = 1;
+    return c;
+}
+
 TEST(GridMapVoxels, ABeamThroughAKnownColumnCountsPassesAndItsHit) {
-    GridMap m{Config()};
+    GridMap m{EveryBeam()};
     m.Recentre(0.5, 0.1);
     FrameBuilder ground;
     for (double x = 0.1; x < 4.0; x += 0.2) ground.Ground(x, 0.1, 0.0);
@@ -220,8 +226,7 @@ TEST(GridMapVoxels, ABeamThroughAKnownColumnCountsPassesAndItsHit) {
 }
 
 TEST(GridMapVoxels, BeamsPassingASolidTurnItIntoVegetationAndViceVersa) {
-    Config c;
-    GridMap m{c};
+    GridMap m{EveryBeam()};
     m.Recentre(0.5, 0.5);
     FrameBuilder seen;
     seen.Ground(3.1, 0.1).Ground(2.9, 0.1).Ground(6.1, 0.1).Object(
