@@ -143,6 +143,12 @@ public:
 
     // ---- reading ---------------------------------------------------------------------------
     FieldSummary Summary(Index idx) const;
+    /// Effective type of the part in `slot` after the vegetation estimate (kNone if empty);
+    /// optionally its vegetation estimate and permeability (NaN where they do not apply).
+    Obstacle EffectiveType(Index idx, int slot, float* vegetation = nullptr,
+                           float* permeability = nullptr) const;
+    /// Bit k set when a part of effective type k is in the field.
+    std::uint32_t Kinds(Index idx) const;
     /// Voxel counters of a field, voxel k covering [k, k + 1) voxel sizes over its ground.
     std::uint16_t VoxelHits(Index idx, int k) const { return hits_[Storage(idx) * vox_ + k]; }
     std::uint16_t VoxelPasses(Index idx, int k) const { return passes_[Storage(idx) * vox_ + k]; }

@@ -16,6 +16,9 @@ const std::vector<std::string>& LayerNames();
 ///   rating 0..1 and critical 0/1: the worst of ground and parts;
 ///   obstacle: Obstacle value of the worst part (0 on known fields without one);
 ///   vegetation 0..1, permeability 0..1, top [m], object: of the worst part;
+///   ground: 1 where the ground was seen, else 0;
+///   kinds: bit k set when a part of effective Obstacle type k is in the field (several
+///   objects stack in one field: grass below, a branch above);
 ///   known: 1 where anything was observed, else 0 (never NaN).
 /// Throws std::invalid_argument for an unknown name.
 void Layer(const GridMap& map, const std::string& name, float* out);

@@ -56,24 +56,44 @@ float GridMap::Vegetation(const Field& f, int slot, std::size_t s, float* permea
     return static_cast<float>((w * verdict + n * flexible) / std::max(1e-9, w + n));
 }
 
+Obstacle GridMap::EffectiveType(Index idx, int slot, float* vegetation,
+                               float* permeability) const {
+    const std::size_t s = Storage(idx);
+    const ObjectPart& part = fields_[s].parts[slot];
+    float v = std::nanf("");
+    float p = std::nanf("");
+    Obstacle type = part.Empty() ? Obstacle::kNone : part.type;
+    if (!part.Empty() && (slot == static_cast<int>(Slot::kVegetation) ||
+                          (slot == static_cast<int>(Slot::kSolid) && type == Obstacle::kTactile))) {
+        v = Vegetation(fields_[s], slot, s, &p);
+        type = v >= 0.5F ? Obstacle::kVegetation : Obstacle::kTactile;
+    }
+    if (vegetation != nullptr) *vegetation = v;
+    if (permeability != nullptr) *permeability = p;
+    return type;
+}
+
+std::uint32_t GridMap::Kinds(Index idx) const {
+    std::uint32_t bits = 0;
+    for (int k = 0; k < kSlots; ++k) {
+        const Obstacle t = EffectiveType(idx, k);
+        if (t != Obstacle::kNone) bits |= 1U << static_cast<unsigned>(t);
+    }
+    return bits;
+}
+
 FieldSummary GridMap::Summary(Index idx) const {
     FieldSummary out;
-    const std::size_t s = Storage(idx);
-    const Field& f = fields_[s];
+    const Field& f = fields_[Storage(idx)];
     out.known = f.Known();
     if (!out.known) return out;
     out.rating = RateGround(f.ground, config_);
     for (int k = 0; k < kSlots; ++k) {
         const ObjectPart& part = f.parts[k];
         if (part.Empty()) continue;
-        float permeability = std::nanf("");
         float vegetation = std::nanf("");
-        Obstacle type = part.type;
-        if (k == static_cast<int>(Slot::kVegetation) ||
-            (k == static_cast<int>(Slot::kSolid) && type == Obstacle::kTactile)) {
-            vegetation = Vegetation(f, k, s, &permeability);
-            type = vegetation >= 0.5F ? Obstacle::kVegetation : Obstacle::kTactile;
-        }
+        float permeability = std::nanf("");
+        const Obstacle type = EffectiveType(idx, k, &vegetation, &permeability);
         out.rating = std::max(out.rating, RateType(type, part.top, config_));
         if (Severity(type) > Severity(out.type)) {
             out.type = type;
