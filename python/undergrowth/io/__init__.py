@@ -22,13 +22,20 @@ import os
 from pathlib import Path
 
 from undergrowth.io.base import DataError, Dataloader, Frame
+from undergrowth.io.kitti import KittiLoader, SemanticKittiLoader
 from undergrowth.io.pcd import PcdLoader
 from undergrowth.io.ply import PlyLoader
+from undergrowth.io.rellis import LABELS as RELLIS_LABELS
+from undergrowth.io.rellis import SCANS as RELLIS_SCANS
+from undergrowth.io.rellis import RellisLoader
 
 __all__ = ["DataError", "Dataloader", "Frame", "guess", "loaders", "open", "registry"]
 
 #: Loader name -> class. Every class takes the path first, then its own keyword options.
 registry: dict[str, type] = {
+    "kitti": KittiLoader,
+    "semantickitti": SemanticKittiLoader,
+    "rellis": RellisLoader,
     "pcd": PcdLoader,
     "ply": PlyLoader,
 }
@@ -44,6 +51,8 @@ def loaders() -> list[str]:
 def _guess_dir(p: Path) -> str | None:
     if (p / "metadata.yaml").is_file():
         return "rosbag"
+    if p.name == RELLIS_SCANS or (p / RELLIS_SCANS).is_dir() or (p / RELLIS_LABELS).is_dir():
+        return "rellis"
     if (p / "velodyne").is_dir():
         return "semantickitti" if (p / "labels").is_dir() else "kitti"
     if p.name == "velodyne":
@@ -68,7 +77,7 @@ def guess(path: str | os.PathLike[str]) -> str:
     if p.is_dir():
         name = _guess_dir(p)
     elif p.suffix == ".bin":
-        name = "kitti"
+        name = "rellis" if p.parent.name == RELLIS_SCANS else "kitti"
     else:
         name = _SUFFIXES.get(p.suffix.lower())
     if name is None:
