@@ -28,6 +28,7 @@ from undergrowth.io.ply import PlyLoader
 from undergrowth.io.rellis import LABELS as RELLIS_LABELS
 from undergrowth.io.rellis import SCANS as RELLIS_SCANS
 from undergrowth.io.rellis import RellisLoader
+from undergrowth.io.rosbag import RosbagLoader
 
 __all__ = ["DataError", "Dataloader", "Frame", "guess", "loaders", "open", "registry"]
 
@@ -38,6 +39,7 @@ registry: dict[str, type] = {
     "rellis": RellisLoader,
     "pcd": PcdLoader,
     "ply": PlyLoader,
+    "rosbag": RosbagLoader,
 }
 
 _SUFFIXES = {".pcd": "pcd", ".ply": "ply", ".bag": "rosbag", ".db3": "rosbag", ".mcap": "rosbag"}
