@@ -1,1 +1,2 @@
-"""Pictures of what undergrowth sees: PNG figures (matplotlib), later Rerun and MCAP."""
+"""Pictures of what undergrowth sees: PNG figures (matplotlib, ``viz.figures``) and live
+recordings behind one protocol (``viz.visualizer``): null, Rerun ``.rrd`` and ROS 2 MCAP."""
