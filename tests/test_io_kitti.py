@@ -6,13 +6,8 @@ import numpy as np
 import pytest
 
 from undergrowth import io
-from undergrowth.io.kitti import (
-    PUBLISHED_TR,
-    KittiLoader,
-    SemanticKittiLoader,
-    read_label,
-    write_label,
-)
+from undergrowth.io.kitti import KittiLoader, SemanticKittiLoader, read_label, write_label
+from undergrowth.io.kitti_calib import PUBLISHED_TR
 from undergrowth.io.rings import azimuth_columns, recover_rings
 
 SEQ = "semantickitti/sequences"

@@ -10,7 +10,8 @@ from hypothesis.extra import numpy as hnp
 
 from undergrowth import io
 from undergrowth.io import lzf
-from undergrowth.io.pcd import PcdLoader, read_pcd, write_pcd
+from undergrowth.io.pcd import PcdLoader, read_pcd
+from undergrowth.io.pcd_write import write_pcd
 
 OUSTER = "patchwork_ouster128"
 

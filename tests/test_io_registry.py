@@ -11,7 +11,7 @@ from undergrowth import io
 from undergrowth.io.base import Dataloader, atomic_write
 from undergrowth.io.mcap_writer import McapWriter
 from undergrowth.io.odometry import KissIcpOdometry
-from undergrowth.io.pcd import write_pcd
+from undergrowth.io.pcd_write import write_pcd
 from undergrowth.io.ply import write_ply
 from undergrowth.io.rosbag import RosbagLoader
 from undergrowth.viz.rerun_viz import RerunVisualizer

@@ -93,7 +93,7 @@ def test_bad_input(tmp_path):
     np.zeros((100, 4), np.float32).tofile(seq / SCANS / "000001.bin")
     with pytest.raises(io.DataError, match="100 points, a RELLIS-3D range image has 2048 x 64"):
         RellisLoader(seq, poses=False)[1]
-    with pytest.raises(io.DataError, match="need 2"):
+    with pytest.raises(io.DataError, match="frame 1 needs a line of 12 numbers"):
         RellisLoader(seq)  # poses.txt has one line, frame 1 needs two
     (seq / SCANS / "000001.bin").write_bytes(b"\0" * 10)
     with pytest.raises(io.DataError, match="truncated"):

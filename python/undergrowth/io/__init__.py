@@ -11,7 +11,7 @@ io.registry["pcd"]       # the loader class
 
 Loaders: kitti, semantickitti (``io.kitti``), rellis (``io.rellis``), pcd (``io.pcd``),
 ply (``io.ply``), rosbag (``io.rosbag``, extra ``ros``). Writers: ``io.kitti.write_label``,
-``io.pcd.write_pcd``, ``io.ply.write_ply``, ``io.mcap_writer.McapWriter`` (extra ``mcap``).
+``io.pcd_write.write_pcd``, ``io.ply.write_ply``, ``io.mcap_writer.McapWriter`` (extra ``mcap``).
 Poses for datasets without them: ``io.odometry.with_poses`` (extra ``odometry``).
 Bad input raises ``io.DataError`` (a ValueError) naming the file and what is wrong.
 """

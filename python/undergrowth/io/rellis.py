@@ -23,6 +23,7 @@ import numpy as np
 
 from undergrowth.io.base import DataError, Frame, check_index, drop_no_returns, frame_number
 from undergrowth.io.kitti import read_bin, read_label
+from undergrowth.io.kitti_calib import read_poses
 
 __all__ = ["COLUMNS", "RINGS", "RellisLoader"]
 
@@ -44,19 +45,6 @@ def _layout(path: Path) -> tuple[Path, list[Path]]:
     if not files:
         raise DataError(f"{scans}: no .bin scans in the folder")
     return seq, files
-
-
-def _poses(path: Path, frames: list[int]) -> np.ndarray:
-    need = max(frames) + 1
-    try:
-        rows = np.loadtxt(path, max_rows=need, ndmin=2)
-    except (OSError, ValueError) as e:
-        raise DataError(f"{path}: cannot read poses ({e})") from None
-    if rows.shape[0] < need or rows.shape[1] != 12:
-        raise DataError(f"{path}: {rows.shape[0]} lines of {rows.shape[1]} numbers, need {need}")
-    poses = np.tile(np.eye(4), (len(frames), 1, 1))
-    poses[:, :3] = rows[frames].reshape(-1, 3, 4)
-    return poses
 
 
 class RellisLoader:
@@ -93,7 +81,7 @@ class RellisLoader:
         if poses and not pose_file.is_file():
             raise DataError(f"{pose_file}: poses were requested but the file does not exist")
         use = poses is not False and pose_file.is_file()
-        self.poses = _poses(pose_file, self.frames) if use else None
+        self.poses = read_poses(pose_file, self.frames) if use else None
         self.pose_source = "dataset" if use else "none"
 
     def __len__(self) -> int:
