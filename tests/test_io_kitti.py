@@ -6,7 +6,14 @@ import numpy as np
 import pytest
 
 from undergrowth import io
-from undergrowth.io.kitti import KittiLoader, SemanticKittiLoader, read_label, write_label
+from undergrowth.io.kitti import (
+    KittiLoader,
+    SemanticKittiLoader,
+    decode_labels,
+    encode_labels,
+    read_label,
+    write_label,
+)
 from undergrowth.io.kitti_calib import PUBLISHED_TR
 from undergrowth.io.rings import azimuth_columns, recover_rings
 
@@ -34,8 +41,10 @@ def test_first_frame_of_00_has_124668_labelled_points(shared_data):
     assert len(frame) == 124_668 and frame.points.dtype == np.float32
     assert set(frame.fields) == {"intensity", "ring", "label"}
     assert frame.fields["label"].dtype == np.uint32 and len(frame.fields["label"]) == 124_668
-    classes = np.unique(frame.fields["label"] & 0xFFFF)
-    assert {40, 48, 50, 70, 72} <= set(classes.tolist())  # road, sidewalk, building, veg., terrain
+    semantic, instance = decode_labels(frame.fields["label"])
+    assert {40, 48, 50, 70, 72} <= set(np.unique(semantic).tolist())  # road, sidewalk, building,
+    assert instance[semantic == 10].max() > 0  # vegetation, terrain; the cars are instances
+    assert np.array_equal(encode_labels(semantic, instance), frame.fields["label"])
     assert frame.stamp == 0.0 and loader[1].stamp == pytest.approx(0.1037359)
     assert frame.pose_source == "dataset" and loader.pose_source == "dataset"
 

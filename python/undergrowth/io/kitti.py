@@ -30,6 +30,7 @@ __all__ = [
     "KittiFormatError",
     "KittiLoader",
     "SemanticKittiLoader",
+    "decode_labels",
     "encode_labels",
     "read_bin",
     "read_label",
@@ -80,6 +81,12 @@ def encode_labels(semantic: np.ndarray, instance: np.ndarray | None = None) -> n
         return sem
     inst = np.asarray(instance).astype(np.int64)
     return sem | ((np.clip(inst, 0, 0xFFFF).astype(np.uint32)) << 16)
+
+
+def decode_labels(labels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(semantic, instance), each (N,) uint16: ``label & 0xFFFF`` and ``label >> 16``."""
+    lab = np.asarray(labels, dtype=np.uint32)
+    return (lab & 0xFFFF).astype(np.uint16), (lab >> 16).astype(np.uint16)
 
 
 def write_label(path: str | os.PathLike[str], labels: np.ndarray) -> Path:
