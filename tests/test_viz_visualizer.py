@@ -71,10 +71,18 @@ def test_rerun_recording_holds_points_colours_pose_and_map(tmp_path):
     assert sorted(p.name for p in path.parent.iterdir()) == ["run.rrd"]
     chunks = _chunks(path)
     assert {"/world/sensor", "/world/sensor/points", "/world/map", "/map/rating"} <= set(chunks)
-    positions = _column(chunks["/world/sensor/points"], "Points3D:positions")
-    first = np.asarray(positions[0].values.flatten()).reshape(-1, 3)
+    # The frames' rows may come in any order and any chunking: find the 300-point one.
+    rows = []
+    for batch in chunks["/world/sensor/points"]:
+        names = batch.schema.names
+        pos = next(n for n in names if n.endswith("Points3D:positions"))
+        col = next((n for n in names if n.endswith("Points3D:colors")), None)
+        for i in range(batch.num_rows):
+            xyz = np.asarray(batch.column(pos)[i].values.flatten()).reshape(-1, 3)
+            rgba = None if col is None else np.asarray(batch.column(col)[i].values)
+            rows.append((xyz, rgba))
+    first, colours = next((x, c) for x, c in rows if len(x) == len(points))
     assert np.array_equal(first, points)
-    colours = np.asarray(_column(chunks["/world/sensor/points"], "Points3D:colors")[0].values)
     expected = (colors_of(labels, CLASS_COLORS) * 255 + 0.5).astype(np.uint32)
     packed = (expected[:, 0] << 24) | (expected[:, 1] << 16) | (expected[:, 2] << 8) | 0xFF
     assert np.array_equal(colours, packed)  # Rerun stores RGBA packed in a uint32
