@@ -49,7 +49,7 @@ def main(
 
 
 def _fail(message: str, code: int = 2) -> None:
-    err_console.print(f"[bold red]error:[/] {message}", highlight=False)
+    err_console.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True)
     raise typer.Exit(code)
 
 
@@ -127,6 +127,66 @@ def analyze(
         table.add_row(name, str(count), f"{100.0 * count / max(1, len(res)):.1f} %")
     console.print(table)
     console.print(f"wrote {label_path} and {png}")
+
+
+@app.command()
+def run(
+    path: Path = typer.Argument(
+        ..., help="A recording: KITTI sequence, RELLIS folder, PCD/PLY folder, ROS 1/2 bag."
+    ),
+    dataloader: str | None = typer.Option(
+        None, "--dataloader", "-d", help="Loader name (default: guessed from the path)."
+    ),
+    config: Path | None = typer.Option(None, "--config", "-c", help="Configuration YAML."),
+    preset: str | None = typer.Option(
+        None, "--preset", help="ravon, kitti or rellis (default: from the loader)."
+    ),
+    frames: str | None = typer.Option(None, "--frames", help="Frames A:B (Python slice)."),
+    output: Path = typer.Option(Path("results"), "--output", "-o", help="Results folder."),
+    rerun_out: bool = typer.Option(False, "--rerun", help="Also write a Rerun recording."),
+    mcap_out: bool = typer.Option(False, "--mcap", help="Also write an MCAP file (Foxglove)."),
+    odometry: str = typer.Option(
+        "auto", "--odometry", help="Poses: auto (dataset, else KISS-ICP), dataset, kiss-icp, none."
+    ),
+    snapshot_every: int = typer.Option(
+        0, "--snapshot-every", help="Also write a map picture every N frames."
+    ),
+) -> None:
+    """Run the whole pipeline over a recording: labels, map pictures, timings, summary."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
+
+    from undergrowth.config import ConfigError
+    from undergrowth.io import DataError
+    from undergrowth.run import run as run_job
+
+    try:
+        with Progress("[progress.description]{task.description}", BarColumn(),
+                      MofNCompleteColumn(), TimeRemainingColumn(), console=err_console,
+                      transient=True) as bar:  # fmt: skip
+            task = bar.add_task(f"{path.name}", total=None)
+
+            def step(done: int, total: int) -> None:
+                bar.update(task, completed=done, total=total)
+
+            summary = run_job(path, dataloader, config, preset, frames, output, rerun_out,
+                              mcap_out, odometry, snapshot_every, step)  # fmt: skip
+    except (DataError, ConfigError, ValueError, ImportError, OSError) as e:
+        _fail(str(e))
+    table = Table(title=f"undergrowth run: {path} ({summary.loader}, preset {summary.preset})")
+    table.add_column("")
+    table.add_column("", justify="right")
+    table.add_row("frames", str(summary.frames))
+    table.add_row("points", f"{summary.points:,}")
+    table.add_row("poses from", summary.pose_source)
+    table.add_row("travelled", f"{summary.travelled:.1f} m")
+    for stage, ms in summary.ms.items():
+        table.add_row(f"{stage} (median)", f"{ms:.1f} ms")
+    for name, share in summary.obstacles.items():
+        if share > 0:
+            table.add_row(f"obstacle {name}", f"{100 * share:.1f} %")
+    table.add_row("critical points", f"{100 * summary.critical_share:.1f} %")
+    console.print(table)
+    console.print(f"wrote {summary.output}/ (and {output}/latest)")
 
 
 @app.command()

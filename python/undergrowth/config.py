@@ -29,6 +29,7 @@ from undergrowth import _core
 __all__ = ["Config", "ConfigError", "schema"]
 
 _TYPES = {"float": float, "int": int, "bool": bool}
+_PRESETS = Path(__file__).resolve().parent / "presets"
 
 
 class ConfigError(ValueError):
@@ -190,6 +191,19 @@ class Config:
             return cls.from_dict(data)
         except ConfigError as e:
             raise ConfigError(f"{p}: {e}") from None
+
+    @classmethod
+    def preset(cls, name: str) -> Config:
+        """A built-in configuration for a known robot: see ``Config.presets()``."""
+        p = _PRESETS / f"{name}.yaml"
+        if not p.is_file():
+            raise ConfigError(f"preset '{name}': unknown; presets: {', '.join(cls.presets())}")
+        return cls.from_yaml(p)
+
+    @staticmethod
+    def presets() -> list[str]:
+        """Names of the built-in presets (ravon, kitti, rellis)."""
+        return sorted(p.stem for p in _PRESETS.glob("*.yaml"))
 
     def to_yaml_text(self) -> str:
         """YAML with every key commented with its unit and meaning."""

@@ -32,7 +32,9 @@ _PANELS = [
 ]
 
 
-def _footprint(ax, pose: np.ndarray, front: float = 0.4, length: float = 2.4, width: float = 1.4):
+def _footprint(ax, pose: np.ndarray, vehicle=None):
+    front, length, width = (0.4, 2.4, 1.4) if vehicle is None else (
+        vehicle.front_x, vehicle.length, vehicle.width)  # fmt: skip
     corners = np.array(
         [[front, width / 2], [front, -width / 2], [front - length, -width / 2],
          [front - length, width / 2], [front, width / 2]]
@@ -55,8 +57,10 @@ def map_figure(
     path_xy: np.ndarray | None = None,
     half_extent: float = 14.0,
     title: str = "",
+    vehicle=None,
 ) -> Path:
-    """Fig. 9: the map around the vehicle split into four panels by what the robot may do."""
+    """Fig. 9: the map around the vehicle split into four panels by what the robot may do.
+    vehicle: the configuration's vehicle section, for the footprint (default RAVON's)."""
     plt = _pyplot()
     layers = grid.layers
     kinds = np.nan_to_num(layers["kinds"], nan=0.0).astype(np.uint32)
@@ -81,7 +85,7 @@ def map_figure(
                            label=label)  # fmt: skip
         if path_xy is not None and len(path_xy):
             ax.plot(path_xy[:, 0], path_xy[:, 1], "-", color="#1565c0", lw=1.0, label="path")
-        _footprint(ax, pose)
+        _footprint(ax, pose, vehicle)
         ax.set_xlim(cx - half_extent, cx + half_extent)
         ax.set_ylim(cy - half_extent, cy + half_extent)
         ax.set_aspect("equal")
@@ -140,7 +144,7 @@ def _cells(region) -> list[tuple[float, float, float, float]]:
     return out
 
 
-def sector_figure(path: Path, sensors: dict, regions: list, title: str = "") -> Path:
+def sector_figure(path: Path, sensors: dict, regions: list, title: str = "", vehicle=None) -> Path:
     """Fig. 10: polar and Cartesian sector maps in the vehicle frame, all obstacles (top) and
     critical ones (bottom). Light grey: rated below 0.5 (drive slowly); dark grey: 0.5 or more
     (tactile test only); black: critical (evade)."""
@@ -157,7 +161,7 @@ def sector_figure(path: Path, sensors: dict, regions: list, title: str = "") -> 
                     _draw_polar(ax, m, (region.origin_x, region.origin_y), region.range)
                 else:
                     _draw_cartesian(ax, m, _cells(region))
-            _footprint(ax, np.eye(4))
+            _footprint(ax, np.eye(4), vehicle)
             kind = "polar" if col == 0 else "Cartesian"
             which = "critical obstacles" if suffix else "all obstacles"
             ax.set_title(f"({'abcd'[2 * row + col]}) {kind} sector maps: {which}", fontsize=9)

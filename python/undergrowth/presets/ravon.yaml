@@ -1,0 +1,2 @@
+# RAVON (paper Sec. III): the defaults.
+vehicle: {}
