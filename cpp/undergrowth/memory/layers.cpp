@@ -29,7 +29,8 @@ const std::vector<std::pair<std::string, Getter>>& Getters() {
              return o < 0 ? std::numeric_limits<float>::quiet_NaN() : static_cast<float>(o);
          }},
         {"known", [](const GridMap& m, Index i) { return m.At(i).Known() ? 1.0F : 0.0F; }},
-        {"ground", [](const GridMap& m, Index i) { return m.At(i).ground.scans > 0 ? 1.0F : 0.0F; }},
+        {"ground",
+         [](const GridMap& m, Index i) { return m.At(i).ground.scans > 0 ? 1.0F : 0.0F; }},
         {"kinds", [](const GridMap& m, Index i) { return static_cast<float>(m.Kinds(i)); }},
     };
     return getters;

@@ -56,8 +56,7 @@ float GridMap::Vegetation(const Field& f, int slot, std::size_t s, float* permea
     return static_cast<float>((w * verdict + n * flexible) / std::max(1e-9, w + n));
 }
 
-Obstacle GridMap::EffectiveType(Index idx, int slot, float* vegetation,
-                               float* permeability) const {
+Obstacle GridMap::EffectiveType(Index idx, int slot, float* vegetation, float* permeability) const {
     const std::size_t s = Storage(idx);
     const ObjectPart& part = fields_[s].parts[slot];
     float v = std::nanf("");
