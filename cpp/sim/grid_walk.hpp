@@ -15,13 +15,22 @@ public:
     /// Starts in the cell that holds ray.At(t), clamped to the cell range [lo, hi] per axis.
     GridWalk(const Ray& ray, double t, double x0, double y0, double cell, int lo_x, int hi_x,
              int lo_y, int hi_y)
+        : GridWalk(ray, Reciprocal(ray.dir.x), Reciprocal(ray.dir.y), t, x0, y0, cell, 1.0 / cell,
+                   lo_x, hi_x, lo_y, hi_y) {}
+
+    /// The same with the reciprocals of dir.x, dir.y and cell given (hot loops reuse them).
+    GridWalk(const Ray& ray, double inv_dx, double inv_dy, double t, double x0, double y0,
+             double cell, double inv_cell, int lo_x, int hi_x, int lo_y, int hi_y)
         : lo_x_(lo_x), hi_x_(hi_x), lo_y_(lo_y), hi_y_(hi_y) {
         const Vec3 p = ray.At(t);
-        ix_ = Start(p.x, ray.origin.x, ray.dir.x, x0, cell, lo_x, hi_x, &step_x_, &next_x_,
-                    &delta_x_);
-        iy_ = Start(p.y, ray.origin.y, ray.dir.y, y0, cell, lo_y, hi_y, &step_y_, &next_y_,
-                    &delta_y_);
+        ix_ = Start(p.x - x0, ray.origin.x - x0, inv_dx, cell, inv_cell, lo_x, hi_x, &step_x_,
+                    &next_x_, &delta_x_);
+        iy_ = Start(p.y - y0, ray.origin.y - y0, inv_dy, cell, inv_cell, lo_y, hi_y, &step_y_,
+                    &next_y_, &delta_y_);
     }
+
+    /// 1 / d, infinite for d = 0 (an axis the ray does not move along).
+    static double Reciprocal(double d) { return d != 0.0 ? 1.0 / d : kInf; }
 
     int ix() const { return ix_; }
     int iy() const { return iy_; }
@@ -40,21 +49,22 @@ public:
     }
 
 private:
-    static int Start(double p, double o, double d, double g0, double cell, int lo, int hi,
+    // p, o: the start point and the ray origin relative to the grid corner, one axis.
+    static int Start(double p, double o, double inv_d, double cell, double inv_cell, int lo, int hi,
                      int* step, double* next, double* delta) {
-        const int i = std::clamp(static_cast<int>(std::floor((p - g0) / cell)), lo, hi);
-        if (d > 0.0) {
-            *step = 1;
-            *next = (g0 + (i + 1) * cell - o) / d;
-            *delta = cell / d;
-        } else if (d < 0.0) {
-            *step = -1;
-            *next = (g0 + i * cell - o) / d;
-            *delta = -cell / d;
-        } else {
+        const int i = std::clamp(static_cast<int>(std::floor(p * inv_cell)), lo, hi);
+        if (inv_d == kInf) {
             *step = 0;
             *next = kInf;
             *delta = kInf;
+        } else if (inv_d > 0.0) {
+            *step = 1;
+            *next = ((i + 1) * cell - o) * inv_d;
+            *delta = cell * inv_d;
+        } else {
+            *step = -1;
+            *next = (i * cell - o) * inv_d;
+            *delta = -cell * inv_d;
         }
         return i;
     }

@@ -33,6 +33,8 @@ struct TerrainHit {
 
 class Heightfield {
 public:
+    static constexpr int kTile = 8;  ///< Tiles of a pyramid level per side of the next one's.
+
     /// Throws std::invalid_argument when array sizes do not match nx, ny or values are bad.
     explicit Heightfield(TerrainData data);
 
@@ -43,6 +45,9 @@ public:
     int CellAt(double x, double y) const;
     /// Ground height [m] at world (x, y) [m]; NaN outside the terrain.
     double Height(double x, double y) const;
+    /// Lowest ground height [m] over the rectangle [x0, x1] x [y0, y1] [m]; -inf where it
+    /// reaches outside the terrain.
+    double MinHeight(double x0, double y0, double x1, double y1) const;
     /// Highest point of ground or vegetation [m].
     double Top() const { return z_hi_; }
 
@@ -51,22 +56,28 @@ public:
     TerrainHit March(const Ray& ray, double t0, double t1, double budget) const;
 
 private:
-    struct Medium;  // optical depth travelled so far in the grass layer
-    bool MarchBlock(const Ray& ray, double t0, double t1, int bx, int by, Medium* m,
-                    TerrainHit* hit) const;
-    bool MarchCell(const Ray& ray, double ta, double tb, int i, int j, Medium* m,
-                   TerrainHit* hit) const;
-    bool MarchPiece(double ta, double tb, double fa, double fb, int cell, Medium* m,
+    struct Medium;  // the ray being marched and what it has met in the grass layer
+    /// A level of the max pyramid: level 0 are the cells, each next level's tiles hold
+    /// kTile x kTile tiles of the one below.
+    struct Level {
+        int nx = 0, ny = 0;
+        double size = 0.0;      // [m] tile side
+        double inv_size = 0.0;  // [1/m]
+        std::vector<float> hi;  // [m] highest ground + grass in the tile
+    };
+    bool MarchLevel(double t0, double t1, int level, int lo_x, int hi_x, int lo_y, int hi_y,
+                    Medium* m, TerrainHit* hit) const;
+    bool MarchCells(double t0, double t1, int lo_x, int hi_x, int lo_y, int hi_y, Medium* m,
                     TerrainHit* hit) const;
     double HeightInCell(int i, int j, double x, double y) const;
+    Level Coarser() const;
 
     TerrainData data_;
     int cx_ = 0, cy_ = 0;  // cells
-    int bx_ = 0, by_ = 0;  // blocks of kBlock x kBlock cells
     double x1_ = 0.0, y1_ = 0.0;
+    double inv_res_ = 10.0;  // [1/m]
     double z_lo_ = 0.0, z_hi_ = 0.0;
-    std::vector<float> cell_hi_;   // [m] per cell: highest node + grass height
-    std::vector<float> block_hi_;  // [m] per block: highest cell_hi_
+    std::vector<Level> levels_;  // levels_[0].hi: per cell, highest node + grass height
 };
 
 }  // namespace undergrowth::sim

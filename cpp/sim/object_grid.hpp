@@ -18,6 +18,20 @@ public:
     /// Registers every shape in each `cell` [m] square cell its world bounds overlap.
     ObjectGrid(const std::vector<Primitive>& shapes, double cell);
 
+    /// Sets each cell's floor [m] to floor(x0, y0, x1, y1) of its rectangle [m]: a ray that
+    /// dips below a cell's floor has met the ground there, so the walk ends with that cell.
+    template <class Floor>
+    void SetFloor(Floor&& floor) {
+        floor_.assign(cell_lo_.size(), static_cast<float>(-kInf));
+        for (int j = 0; j < ny_; ++j) {
+            for (int i = 0; i < nx_; ++i) {
+                floor_[static_cast<std::size_t>(j) * nx_ + i] =
+                    static_cast<float>(floor(x0_ + i * cell_, y0_ + j * cell_,
+                                             x0_ + (i + 1) * cell_, y0_ + (j + 1) * cell_));
+            }
+        }
+    }
+
     /// Shape indices registered in the cell holding world (x, y) [m]; empty outside.
     std::pair<const std::uint32_t*, std::size_t> At(double x, double y) const;
 
@@ -38,13 +52,12 @@ public:
             const auto c = static_cast<std::size_t>(walk.iy()) * nx_ + walk.ix();
             const std::uint32_t begin = offsets_[c];
             const std::uint32_t end = offsets_[c + 1];
-            if (end > begin) {
-                const double za = ray.origin.z + ray.dir.z * t;
-                const double zb = ray.origin.z + ray.dir.z * t_out;
-                if (std::max(za, zb) >= cell_lo_[c] && std::min(za, zb) <= cell_hi_[c]) {
-                    visit(&items_[begin], static_cast<std::size_t>(end - begin), t_out);
-                }
+            const double za = ray.origin.z + ray.dir.z * t;
+            const double zb = ray.origin.z + ray.dir.z * t_out;
+            if (end > begin && std::max(za, zb) >= cell_lo_[c] && std::min(za, zb) <= cell_hi_[c]) {
+                visit(&items_[begin], static_cast<std::size_t>(end - begin), t_out);
             }
+            if (!floor_.empty() && std::min(za, zb) < floor_[c]) return;
             if (t_out >= std::min(in.exit, *t_limit) || !walk.Step()) return;
             t = t_out;
         }
@@ -57,6 +70,7 @@ private:
     std::vector<std::uint32_t> offsets_;    // per cell: first index into items_ (CSR)
     std::vector<std::uint32_t> items_;      // shape indices
     std::vector<float> cell_lo_, cell_hi_;  // [m] z range of the cell's shapes
+    std::vector<float> floor_;              // [m] lowest ground in the cell
 };
 
 }  // namespace undergrowth::sim

@@ -29,6 +29,9 @@ World::World(Heightfield terrain, std::vector<Primitive> shapes, std::vector<App
       return_probability_(std::move(return_probability)),
       ground_material_(ground_material),
       grid_(shapes_, grid_cell) {
+    grid_.SetFloor([this](double x0, double y0, double x1, double y1) {
+        return terrain_.MinHeight(x0, y0, x1, y1);
+    });
     if (shapes_.size() != looks_.size()) {
         throw std::invalid_argument("world: one appearance per shape is needed");
     }

@@ -14,3 +14,10 @@ nanobind_add_module(_core NB_STATIC core_ext.cpp)
 target_link_libraries(_core PRIVATE undergrowth_scan)
 target_compile_definitions(_core PRIVATE UNDERGROWTH_VERSION="${PROJECT_VERSION}")
 install(TARGETS _core LIBRARY DESTINATION undergrowth COMPONENT python)
+
+# The simulator's extension `undergrowth._sim`: the ray caster, beside the core, not in it.
+if(TARGET undergrowth_sim)
+  nanobind_add_module(_sim NB_STATIC sim_ext.cpp)
+  target_link_libraries(_sim PRIVATE undergrowth_sim)
+  install(TARGETS _sim LIBRARY DESTINATION undergrowth COMPONENT python)
+endif()
