@@ -25,3 +25,4 @@ __all__ = [
     "ScanResult",
     "__version__",
 ]
+from undergrowth import sim  # noqa: E402, F401  (lazy: loads its parts on first use)
