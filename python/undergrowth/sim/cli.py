@@ -70,10 +70,10 @@ def sim(
     ),
     seed: int = typer.Option(0, "--seed", help="Seed of the world and of the beams."),
     output: Path = typer.Option(Path("results/sim"), "--output", "-o", help="Output folder."),
-    x: float | None = typer.Option(None, "--x", help="Vehicle x [m] (default: the start)."),
-    y: float | None = typer.Option(None, "--y", help="Vehicle y [m] (default: the start)."),
-    yaw: float = typer.Option(0.0, "--yaw", help="Vehicle heading [deg] with --x and --y."),
-    t: float = typer.Option(0.0, "--time", help="Scan time [s] (the pan's phase)."),
+    x: float | None = typer.Option(None, "--x", help="Vehicle x in metres (default: the start)."),
+    y: float | None = typer.Option(None, "--y", help="Vehicle y in metres (default: the start)."),
+    yaw: float = typer.Option(0.0, "--yaw", help="Vehicle heading in degrees, with --x and --y."),
+    t: float = typer.Option(0.0, "--time", help="Scan time in seconds (the phase of the pan)."),
     kitti: bool = typer.Option(True, "--kitti/--no-kitti", help="Also write .bin and .label."),
 ) -> None:
     """Simulate a scan of a scenario: labelled points, truth map, pictures."""

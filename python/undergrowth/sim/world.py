@@ -32,15 +32,15 @@ class World:
     name: str
     description: str
     seed: int
-    spec: Any  # the validated scenario (undergrowth.sim.schema.Scenario)
+    spec: Any = field(repr=False)  # the validated scenario (undergrowth.sim.schema.Scenario)
     materials: tuple[str, ...]
-    reflectivity: np.ndarray  # per material id
-    rasters: Rasters
-    objects: list[Placed]
-    config: Any  # ug.Config: vehicle size and sensor mount
-    start: np.ndarray  # (4, 4) world_T_vehicle at the start, resting on the terrain
-    goal: np.ndarray | None  # (2,) world x, y [m]
-    path: np.ndarray | None  # (K, 2) the trail's polyline [m]
+    reflectivity: np.ndarray = field(repr=False)  # per material id
+    rasters: Rasters = field(repr=False)
+    objects: list[Placed] = field(repr=False)
+    config: Any = field(repr=False)  # ug.Config: vehicle size and sensor mount
+    start: np.ndarray = field(repr=False)  # (4, 4) world_T_vehicle at the start, resting on the terrain
+    goal: np.ndarray | None = field(repr=False)  # (2,) world x, y [m]
+    path: np.ndarray | None = field(repr=False)  # (K, 2) the trail's polyline [m]
     return_probability: np.ndarray = field(repr=False, default=None)  # type: ignore[assignment]
     _core: Any = field(repr=False, default=None)
 
