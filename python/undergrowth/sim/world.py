@@ -38,7 +38,7 @@ class World:
     rasters: Rasters = field(repr=False)
     objects: list[Placed] = field(repr=False)
     config: Any = field(repr=False)  # ug.Config: vehicle size and sensor mount
-    start: np.ndarray = field(repr=False)  # (4, 4) world_T_vehicle at the start, resting on the terrain
+    start: np.ndarray = field(repr=False)  # (4, 4) world_T_vehicle at the start, on the ground
     goal: np.ndarray | None = field(repr=False)  # (2,) world x, y [m]
     path: np.ndarray | None = field(repr=False)  # (K, 2) the trail's polyline [m]
     return_probability: np.ndarray = field(repr=False, default=None)  # type: ignore[assignment]
