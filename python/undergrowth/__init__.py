@@ -32,3 +32,4 @@ __all__ = [
     "SectorRegion",
     "__version__",
 ]
+from undergrowth import sim  # noqa: E402, F401  (lazy: loads its parts on first use)
