@@ -189,6 +189,15 @@ def run(
     console.print(f"wrote {summary.output}/ (and {output}/latest)")
 
 
+def _register_sim() -> None:
+    from undergrowth.sim.cli import sim as sim_cli
+
+    app.command("sim")(sim_cli)
+
+
+_register_sim()
+
+
 @app.command()
 def demo(
     output: Path = typer.Option(Path("results/demo"), "--output", "-o", help="Output folder."),
