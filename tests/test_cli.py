@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pytest
 import yaml
 from typer.testing import CliRunner
 
@@ -103,7 +104,13 @@ def test_analyze_a_real_semantickitti_frame(tmp_path, shared_data):
 def test_demo_writes_pictures_and_a_summary(tmp_path):
     r = runner.invoke(app, ["demo", "--output", str(tmp_path)])
     assert r.exit_code == 0, r.output
-    rows = json.loads((tmp_path / "summary.json").read_text())
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    rows = summary["scans"]
+    drive = summary["drive"]
+    assert drive["scans"] > 600 and drive["distance_m"] == pytest.approx(9.0, abs=0.05)
+    assert drive["map_vs_truth_within_12m"]["critical_recall"] >= 0.9
+    for picture in drive["pictures"]:
+        assert (tmp_path / picture).stat().st_size > 50000
     names = {row["scan"] for row in rows}
     assert {"flat", "ramp", "rock", "ditch", "grass"} <= names
     for row in rows:

@@ -207,7 +207,7 @@ def demo(
     from undergrowth.demo import run_demo
 
     cfg = _load_config(config)
-    rows = run_demo(output, cfg)
+    rows, drive = run_demo(output, cfg)
     table = Table(title="undergrowth demo: built-in vertical scans of RAVON's LMS291")
     for col in ("scan", "points", "expected", "found", "critical", "picture"):
         table.add_column(col, justify="right" if col in ("points", "critical") else "left")
@@ -222,7 +222,15 @@ def demo(
             r["picture"],
         )
     console.print(table)
-    console.print(f"pictures (gallery.png, scan_*.png) and summary.json in {output}/")
+    a = drive["map_vs_truth_within_12m"]
+    console.print(
+        f"[bold]forest_edge[/]: {drive['scans']} vertical scans over {drive['distance_m']} m, "
+        f"{drive['pipeline_ms_median']:.2f} ms per scan (median); map vs truth within 12 m: "
+        f"critical recall {a['critical_recall']:.2f}, false critical {a['false_critical']:.3f}"
+    )
+    console.print(
+        f"pictures (gallery.png, scan_*.png, forest_edge_*.png) and summary.json in {output}/"
+    )
 
 
 if __name__ == "__main__":

@@ -1,4 +1,5 @@
-"""The demo: analyse the built-in synthetic scans and write pictures and a summary."""
+"""The demo: the built-in synthetic scans, then RAVON driving to the border of a forest in the
+simulator (the paper's Sec. VIII-A), with the map and the sector maps it builds on the way."""
 
 from __future__ import annotations
 
@@ -36,6 +37,40 @@ def _found(name: str, verdicts: dict[str, dict[str, int]]) -> bool:
         if not counts or max(counts, key=counts.get) != wanted:
             return False
     return True
+
+
+def forest_edge_drive(output: Path, config: Config | None = None) -> dict:
+    """Drives RAVON 9 m towards the forest in ``forest_edge`` with its panned LMS291; writes
+    the paper's Fig. 9 (map) and Fig. 10 (sector maps) for it, the world seen from above and
+    the truth map; returns a summary."""
+    from undergrowth import sim
+    from undergrowth.sim.figures import world_figure
+    from undergrowth.simdrive import drive, map_agreement
+    from undergrowth.viz.map_figures import map_figure, sector_figure
+
+    world = sim.load_scenario("forest_edge", seed=0, config=config)
+    pipe, log = drive(world, [[0.0, 0.0], [9.0, 0.0]], sensor="ravon_lms291_pan", speed=1.0)
+    pose = log.poses[-1]
+    cfg = pipe.config
+    map_figure(output / "forest_edge_map.png", pipe.map, pose, log.path, vehicle=cfg.vehicle,
+               title="forest_edge: the short-term memory after driving 9 m (Fig. 9)")  # fmt: skip
+    sector_figure(output / "forest_edge_sensors.png", pipe.sensors, pipe.regions,
+                  title="forest_edge: virtual sensors at the end of the drive (Fig. 10)",
+                  vehicle=cfg.vehicle)  # fmt: skip
+    truth = world.truth_map(resolution=cfg.map.field_size)
+    world_figure(output / "forest_edge_world.png", world, truth, world.sensor_pose(pose),
+                 title="forest_edge: truth classes and ground, from above")  # fmt: skip
+    agreement = map_agreement(pipe, truth, pose[:2, 3], radius=12.0)
+    return {
+        "scenario": "forest_edge",
+        "sensor": "ravon_lms291_pan",
+        "scans": len(log.poses),
+        "points": log.points,
+        "distance_m": round(float(np.linalg.norm(log.path[-1] - log.path[0])), 2),
+        "pipeline_ms_median": round(float(np.median(log.ms)), 3),
+        "map_vs_truth_within_12m": agreement,
+        "pictures": ["forest_edge_map.png", "forest_edge_sensors.png", "forest_edge_world.png"],
+    }
 
 
 def run_demo(output: Path, config: Config | None = None) -> list[dict]:
@@ -81,5 +116,9 @@ def run_demo(output: Path, config: Config | None = None) -> list[dict]:
         )
     gallery.sort(key=lambda g: GALLERY.index(g[0].split(":")[0]))
     scan_gallery(output / "gallery.png", gallery)
-    atomic_write_text(output / "summary.json", json.dumps(rows, indent=2) + "\n")
-    return rows
+    drive_summary = forest_edge_drive(output, config)
+    atomic_write_text(
+        output / "summary.json",
+        json.dumps({"scans": rows, "drive": drive_summary}, indent=2) + "\n",
+    )
+    return rows, drive_summary

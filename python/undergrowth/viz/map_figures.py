@@ -116,8 +116,11 @@ def _draw_polar(ax, m: SectorMap, origin: tuple[float, float], reach: float) -> 
         ax.add_patch(Wedge(origin, reach, lo, hi, fc="none", ec="#e0e0e0", lw=0.5))
         if np.isfinite(d):
             critical = int(t) in (3, 4, 6, 7)
-            ax.add_patch(Wedge(origin, min(d, reach), lo, hi, fc=_shade(r, critical),
-                               ec="white", lw=0.5, alpha=0.9))  # fmt: skip
+            shade = _shade(r, critical)
+            ax.add_patch(Wedge(origin, min(d, reach), lo, hi, fc=shade, ec="none", alpha=0.35))
+            # the nearest obstacle itself, as a band at its distance (visible even at 0 m)
+            ax.add_patch(Wedge(origin, min(d, reach) + 0.4, lo, hi, width=0.4, fc=shade,
+                               ec="white", lw=0.3))  # fmt: skip
 
 
 def _draw_cartesian(ax, m: SectorMap, cells: list[tuple[float, float, float, float]]) -> None:
