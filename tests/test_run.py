@@ -21,7 +21,7 @@ def test_parse_frames():
     assert list(parse_frames(":2", 10)) == [0, 1]
     assert list(parse_frames("8:", 10)) == [8, 9]
     assert list(parse_frames(None, 3)) == [0, 1, 2]
-    for bad in ("3", "a:b", "5:5", "1:2:3"):
+    for bad in ("3", "a:b", "5:5", "1:2:0", "1:2:3:4"):
         with pytest.raises(ValueError, match="--frames"):
             parse_frames(bad, 10)
 
@@ -71,3 +71,44 @@ def test_run_reports_bad_input_and_leaves_nothing_complete(tmp_path):
     out = tmp_path / "out"
     assert not (out / "latest").exists()
     assert all(p.name.endswith(".incomplete") for p in out.iterdir()) if out.exists() else True
+
+
+def _labels(root):
+    return {p.relative_to(root).parts[0] + "/" + p.name: p.read_bytes()
+            for p in sorted(root.glob("*/latest/labels/*.label"))}  # fmt: skip
+
+
+def test_run_over_several_sequences_on_workers_matches_the_serial_run(tmp_path, shared_data):
+    from undergrowth.run import run_many
+
+    seqs = [shared_data / "semantickitti/sequences/00", shared_data / "semantickitti/sequences/10"]
+    serial = run_many(seqs, tmp_path / "serial", frames="0:2")
+    parallel = run_many(seqs, tmp_path / "parallel", workers=2, frames="0:2")
+    assert [s.frames for s in serial] == [s.frames for s in parallel] == [2, 2]
+    a, b = _labels(tmp_path / "serial"), _labels(tmp_path / "parallel")
+    assert sorted(a) == ["00/000000.label", "00/000001.label", "10/000000.label",
+                         "10/000002.label"]  # fmt: skip
+    assert a == b
+    batch = json.loads(next((tmp_path / "parallel").glob("batch_*.json")).read_text())
+    assert [row["frames"] for row in batch] == [2, 2]
+
+
+def test_run_on_ray_matches_the_serial_run(tmp_path, shared_data):
+    pytest.importorskip("ray", reason="Ray (extra 'cluster') not installed")
+    seqs = [shared_data / "semantickitti/sequences/00", shared_data / "semantickitti/sequences/04"]
+    r = runner.invoke(app, ["run", *map(str, seqs), "--frames", "0:1", "--ray", "local",
+                            "-j", "2", "-o", str(tmp_path / "ray")])  # fmt: skip
+    assert r.exit_code == 0, r.output
+    r = runner.invoke(app, ["run", *map(str, seqs), "--frames", "0:1", "-o",
+                            str(tmp_path / "serial")])  # fmt: skip
+    assert r.exit_code == 0, r.output
+    assert _labels(tmp_path / "ray") == _labels(tmp_path / "serial")
+    assert len(_labels(tmp_path / "ray")) == 2
+
+
+def test_run_many_refuses_missing_recordings_before_starting(tmp_path):
+    from undergrowth.run import run_many
+
+    with pytest.raises(ValueError, match="no such recording"):
+        run_many([tmp_path / "nope"], tmp_path / "out")
+    assert not (tmp_path / "out").exists()

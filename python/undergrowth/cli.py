@@ -4,6 +4,9 @@ undergrowth --version
 undergrowth dump-config [--config FILE] [--output FILE]
 undergrowth analyze SCAN.bin --sensor-height 1.73 [--output DIR]
 undergrowth demo [--output DIR]
+undergrowth run RECORDING... [--workers N | --ray local]
+undergrowth eval DATASET_OR_SCENARIO... [--timing] [--workers N | --ray local]
+undergrowth sim SCENARIO --sensor NAME
 """
 
 from __future__ import annotations
@@ -131,8 +134,8 @@ def analyze(
 
 @app.command()
 def run(
-    path: Path = typer.Argument(
-        ..., help="A recording: KITTI sequence, RELLIS folder, PCD/PLY folder, ROS 1/2 bag."
+    paths: list[Path] = typer.Argument(
+        ..., help="Recordings: KITTI sequences, RELLIS folders, PCD/PLY folders, ROS 1/2 bags."
     ),
     dataloader: str | None = typer.Option(
         None, "--dataloader", "-d", help="Loader name (default: guessed from the path)."
@@ -141,7 +144,7 @@ def run(
     preset: str | None = typer.Option(
         None, "--preset", help="ravon, kitti or rellis (default: from the loader)."
     ),
-    frames: str | None = typer.Option(None, "--frames", help="Frames A:B (Python slice)."),
+    frames: str | None = typer.Option(None, "--frames", help="Frames A:B[:STEP] (a slice)."),
     output: Path = typer.Option(Path("results"), "--output", "-o", help="Results folder."),
     rerun_out: bool = typer.Option(False, "--rerun", help="Also write a Rerun recording."),
     mcap_out: bool = typer.Option(False, "--mcap", help="Also write an MCAP file (Foxglove)."),
@@ -151,28 +154,53 @@ def run(
     snapshot_every: int = typer.Option(
         0, "--snapshot-every", help="Also write a map picture every N frames."
     ),
+    workers: int = typer.Option(1, "--workers", "-j", help="Local processes, one per recording."),
+    ray: str | None = typer.Option(
+        None, "--ray", help="Run on Ray: 'local' (start one), 'auto' or a cluster address."
+    ),
 ) -> None:
-    """Run the whole pipeline over a recording: labels, map pictures, timings, summary."""
+    """Run the whole pipeline over recordings: labels, map pictures, timings, summary."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
 
     from undergrowth.config import ConfigError
     from undergrowth.io import DataError
     from undergrowth.run import run as run_job
+    from undergrowth.run import run_many
 
+    options = dict(dataloader=dataloader, config=config, preset=preset, frames=frames,
+                   rerun=rerun_out, mcap=mcap_out, odometry=odometry,
+                   snapshot_every=snapshot_every)  # fmt: skip
     try:
-        with Progress("[progress.description]{task.description}", BarColumn(),
-                      MofNCompleteColumn(), TimeRemainingColumn(), console=err_console,
-                      transient=True) as bar:  # fmt: skip
-            task = bar.add_task(f"{path.name}", total=None)
+        if len(paths) > 1 or ray:
+            with console.status(f"running {len(paths)} recording(s)"):
+                summaries = run_many(paths, output, workers=workers, ray=ray, **options)
+        else:
+            path = paths[0]
+            with Progress("[progress.description]{task.description}", BarColumn(),
+                          MofNCompleteColumn(), TimeRemainingColumn(), console=err_console,
+                          transient=True) as bar:  # fmt: skip
+                task = bar.add_task(f"{path.name}", total=None)
 
-            def step(done: int, total: int) -> None:
-                bar.update(task, completed=done, total=total)
+                def step(done: int, total: int) -> None:
+                    bar.update(task, completed=done, total=total)
 
-            summary = run_job(path, dataloader, config, preset, frames, output, rerun_out,
-                              mcap_out, odometry, snapshot_every, step)  # fmt: skip
+                summary = run_job(path, dataloader, config, preset, frames, output, rerun_out,
+                                  mcap_out, odometry, snapshot_every, step)  # fmt: skip
+                summaries = [summary]
     except (DataError, ConfigError, ValueError, ImportError, OSError) as e:
         _fail(str(e))
-    table = Table(title=f"undergrowth run: {path} ({summary.loader}, preset {summary.preset})")
+    if len(summaries) > 1:
+        table = Table(title=f"undergrowth run: {len(summaries)} recordings")
+        for col in ("recording", "frames", "points", "travelled", "total ms", "critical", "out"):
+            table.add_column(col)
+        for p, s in zip(paths, summaries, strict=True):
+            table.add_row(str(p), str(s.frames), f"{s.points:,}", f"{s.travelled:.1f} m",
+                          f"{s.ms.get('total', float('nan')):.1f}",
+                          f"{100 * s.critical_share:.1f} %", str(s.output))  # fmt: skip
+        console.print(table)
+        return
+    summary = summaries[0]
+    table = Table(title=f"undergrowth run: {paths[0]} ({summary.loader}, preset {summary.preset})")
     table.add_column("")
     table.add_column("", justify="right")
     table.add_row("frames", str(summary.frames))
@@ -187,6 +215,78 @@ def run(
     table.add_row("critical points", f"{100 * summary.critical_share:.1f} %")
     console.print(table)
     console.print(f"wrote {summary.output}/ (and {output}/latest)")
+
+
+@app.command("eval")
+def eval_command(
+    datasets: list[str] = typer.Argument(
+        ..., help="Labelled recordings (SemanticKITTI, RELLIS-3D folders) or scenario names."
+    ),
+    dataloader: str | None = typer.Option(None, "--dataloader", "-d", help="Loader name."),
+    frames: str | None = typer.Option(None, "--frames", help="Frames A:B of each source."),
+    preset: str | None = typer.Option(None, "--preset", help="ravon, kitti or rellis."),
+    config: Path | None = typer.Option(None, "--config", "-c", help="Configuration YAML."),
+    systems: str = typer.Option(
+        "undergrowth,patchworkpp,naive", "--systems", help="Comma-separated systems to score."
+    ),
+    max_range: float | None = typer.Option(
+        None, "--range", help="Score points within this range [m] (default: scan.max_range)."
+    ),
+    near: float = typer.Option(15.0, "--near", help="Obstacle scores within this range [m]."),
+    sensor: str = typer.Option("hdl64", "--sensor", help="Simulated sensor for scenarios."),
+    seed: int = typer.Option(0, "--seed", help="Scenario seed."),
+    speed: float = typer.Option(1.0, "--speed", help="Simulated drive speed [m/s]."),
+    workers: int = typer.Option(1, "--workers", "-j", help="Local processes, one per source."),
+    ray: str | None = typer.Option(
+        None, "--ray", help="Run on Ray: 'local' (start one), 'auto' or a cluster address."
+    ),
+    timing: bool = typer.Option(
+        False, "--timing", help="Also time each system alone in its own process (and memory)."
+    ),
+    timing_frames: int = typer.Option(10, "--timing-frames", help="Frames for --timing."),
+    output: Path = typer.Option(Path("results"), "--output", "-o", help="Results folder."),
+) -> None:
+    """Score undergrowth, Patchwork++ and a naive grid on labelled data and simulated drives."""
+    import sys
+
+    from undergrowth.config import ConfigError
+    from undergrowth.eval import evaluate, source_spec
+    from undergrowth.eval.report import build_report, markdown, write_report
+    from undergrowth.eval.systems import SYSTEMS
+    from undergrowth.io import DataError
+
+    names = tuple(s.strip() for s in systems.split(",") if s.strip())
+    bad = [n for n in names if n not in SYSTEMS]
+    if bad or not names:
+        _fail(f"--systems: unknown {', '.join(bad) or '(none)'}; choose from {', '.join(SYSTEMS)}")
+    if "patchworkpp" in names:
+        try:
+            import pypatchworkpp  # noqa: F401
+        except ImportError:
+            err_console.print("Patchwork++ not installed (pip install 'undergrowth[bench]'): "
+                              "scoring without it")  # fmt: skip
+            names = tuple(n for n in names if n != "patchworkpp")
+    try:
+        specs = [source_spec(d, dataloader=dataloader, frames=frames, preset=preset,
+                             config=str(config) if config else None, systems=names,
+                             max_range=max_range, near=near, sensor=sensor, seed=seed,
+                             speed=speed) for d in datasets]  # fmt: skip
+        with console.status(f"evaluating {len(specs)} source(s)"):
+            results = evaluate(specs, workers=workers, ray=ray)
+        iso = None
+        if timing:
+            from undergrowth.eval.timing import ISOLATED, measure_all
+
+            wanted = [s for s in ISOLATED if s in ("analysis", "pipeline") or s in names]
+            with console.status("timing each system alone"):
+                iso = measure_all(specs[0], wanted, frames=timing_frames)
+        rep = build_report(results, command="undergrowth " + " ".join(sys.argv[1:]),
+                           workers=workers, ray=ray, extra_timing=iso)  # fmt: skip
+        out = write_report(rep, results, output)
+    except (DataError, ConfigError, ValueError, ImportError, OSError) as e:
+        _fail(str(e))
+    console.print(markdown(rep))
+    console.print(f"wrote {out}/report.md, report.json, per_frame.csv")
 
 
 def _register_sim() -> None:

@@ -60,18 +60,21 @@ class RunSummary:
 
 
 def parse_frames(text: str | None, n: int) -> range:
-    """'A:B' (Python slice syntax, either side may be empty) -> the frame indices."""
+    """'A:B' or 'A:B:STEP' (Python slice syntax, any part may be empty) -> the frame indices."""
     if not text:
         return range(n)
     parts = text.split(":")
-    if len(parts) != 2:
-        raise ValueError(f"--frames: expected A:B (e.g. 0:10 or 5:), got {text!r}")
+    if len(parts) not in (2, 3):
+        raise ValueError(
+            f"--frames: expected A:B or A:B:STEP (e.g. 0:10, 5: or ::10), got {text!r}"
+        )
     try:
-        a = int(parts[0]) if parts[0] else None
-        b = int(parts[1]) if parts[1] else None
+        a, b, *step = (int(p) if p else None for p in parts)
     except ValueError:
-        raise ValueError(f"--frames: A and B must be integers, got {text!r}") from None
-    r = range(n)[slice(a, b)]
+        raise ValueError(f"--frames: A, B and STEP must be integers, got {text!r}") from None
+    if step and step[0] is not None and step[0] <= 0:
+        raise ValueError(f"--frames: STEP must be positive, got {text!r}")
+    r = range(n)[slice(a, b, step[0] if step else None)]
     if len(r) == 0:
         raise ValueError(f"--frames {text}: selects no frame of {n}")
     return r
@@ -98,8 +101,8 @@ def _mount(cfg: Config) -> np.ndarray:
     return t
 
 
-def _timestamp_dir(root: Path) -> Path:
-    stamp = time.strftime("%Y-%m-%d_%H-%M-%S")
+def _timestamp_dir(root: Path, prefix: str = "") -> Path:
+    stamp = prefix + time.strftime("%Y-%m-%d_%H-%M-%S")
     out = root / stamp
     k = 1
     while out.exists() or out.with_name(out.name + ".incomplete").exists():
@@ -108,9 +111,9 @@ def _timestamp_dir(root: Path) -> Path:
     return out
 
 
-def _link_latest(root: Path, out: Path) -> None:
-    latest = root / "latest"
-    tmp = root / ".latest.tmp"
+def _link_latest(root: Path, out: Path, name: str = "latest") -> None:
+    latest = root / name
+    tmp = root / f".{name}.tmp"
     if tmp.is_symlink() or tmp.exists():
         tmp.unlink()
     os.symlink(out.name, tmp)
@@ -232,3 +235,63 @@ def remove_incomplete(root: Path) -> list[Path]:
     for p in gone:
         shutil.rmtree(p)
     return gone
+
+
+@dataclass(frozen=True)
+class RunJob:
+    """One recording of a ``run_many`` batch (picklable: a process's or a Ray task's)."""
+
+    path: Path
+    output: Path
+    dataloader: str | None = None
+    config: Path | None = None
+    preset: str | None = None
+    frames: str | None = None
+    rerun: bool = False
+    mcap: bool = False
+    odometry: str = "auto"
+    snapshot_every: int = 0
+
+
+def run_job(job: RunJob) -> RunSummary:
+    return run(job.path, job.dataloader, job.config, job.preset, job.frames, job.output,
+               job.rerun, job.mcap, job.odometry, job.snapshot_every)  # fmt: skip
+
+
+def _names(paths: list[Path]) -> list[str]:
+    """A distinct folder name per recording: its name, or its parent's for 'velodyne'."""
+    names, seen = [], {}
+    for p in paths:
+        p = Path(p)
+        base = p.parent.name if p.name in ("velodyne", "") else p.stem
+        k = seen.get(base, 0)
+        seen[base] = k + 1
+        names.append(base if k == 0 else f"{base}_{k}")
+    return names
+
+
+def run_many(paths: list[Path], output: Path = Path("results"), workers: int = 1,
+             ray: str | None = None, **options: Any) -> list[RunSummary]:  # fmt: skip
+    """``run`` over several recordings, one task each (serially, on ``workers`` processes or
+    on Ray): recording NAME goes to ``output/NAME/<timestamp>/`` (``output/NAME/latest``), and
+    ``output/batch_<timestamp>.json`` gathers the summaries. One recording: just ``run``."""
+    from undergrowth.parallel import map_tasks
+
+    paths = [Path(p) for p in paths]
+    if not paths:
+        raise ValueError("run: no recording given")
+    missing = [str(p) for p in paths if not p.exists()]
+    if missing:
+        raise ValueError(f"no such recording: {', '.join(missing)}")
+    root = Path(output)
+    if len(paths) == 1:
+        jobs = [RunJob(paths[0], root, **options)]
+    else:
+        jobs = [RunJob(p, root / n, **options) for p, n in zip(paths, _names(paths), strict=True)]
+    summaries = map_tasks(run_job, jobs, workers=workers, ray=ray)
+    if len(paths) > 1:
+        batch = _timestamp_dir(root, prefix="batch_").with_suffix(".json")
+        rows = [{"recording": str(j.path), **s.as_dict()} for j, s in zip(jobs, summaries,
+                strict=True)]  # fmt: skip
+        atomic_write_text(batch, json.dumps(rows, indent=2) + "\n")
+    return summaries
