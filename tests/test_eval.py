@@ -88,6 +88,12 @@ def test_traversable_solid_and_false_critical_scores():
     assert s["false_critical_ground"] == pytest.approx(0.0)  # 2, 3 (not grass), none critical
     assert s["false_critical_vegetation"] == pytest.approx(1 / 2)
     assert math.isnan(s["negative_recall"]) and math.isnan(s["overhang_recall"])
+    assert s["solid_flagged"] == s["solid_recall"]  # caution defaults to critical
+    p.caution = np.zeros(10, bool)
+    p.caution[[0, 6, 9]] = True  # touch grass 0 and solid 6 (9 is above the top)
+    s = scores(count(t, p, pts, Scope(max_range=20.0, near=15.0, solid_top=0.5)))
+    assert s["solid_flagged"] == pytest.approx(1.0) and s["solid_recall"] == pytest.approx(2 / 3)
+    assert s["flagged_grass"] == pytest.approx(1.0)  # 0 touched, 1 critical
 
 
 def test_range_scope_and_ignored_points_are_not_scored():
@@ -120,33 +126,17 @@ def test_counts_pool_by_addition(n1, n2, seed):
 
     def rand(n):
         t = Truth(*(rng.random(n) < 0.4 for _ in range(10)), instance=np.full(n, -1))
-        p = Prediction(*(rng.random(n) < 0.5 for _ in range(3)))
+        p = Prediction(*(rng.random(n) < 0.5 for _ in range(4)))
         pts = rng.uniform(-25, 25, (n, 3))
         return t, p, pts
 
     a, b = rand(n1), rand(n2)
-    joined = [
-        Truth(
-            *(
-                np.concatenate([getattr(a[0], f), getattr(b[0], f)])
-                for f in [
-                    "ground",
-                    "grass",
-                    "vegetation",
-                    "low_vegetation",
-                    "solid",
-                    "water",
-                    "negative",
-                    "overhanging",
-                    "overhead",
-                    "ignored",
-                    "instance",
-                ]
-            )
-        )  # fmt: skip
-    ]
-    whole = count(joined[0], Prediction(*(np.concatenate([getattr(a[1], f), getattr(b[1], f)])
-                                          for f in ("ground", "traversable", "critical"))),
+
+    def cat(x, y, fields):
+        return [np.concatenate([getattr(x, f), getattr(y, f)]) for f in fields]
+
+    pred_fields = ("ground", "traversable", "critical", "caution")
+    whole = count(Truth(*cat(a[0], b[0], TRUTH_FIELDS)), Prediction(*cat(a[1], b[1], pred_fields)),
                   np.vstack([a[2], b[2]]))  # fmt: skip
     pooled = count(*a) + count(*b)
     assert pooled.n == whole.n

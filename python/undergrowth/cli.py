@@ -285,8 +285,8 @@ def eval_command(
         out = write_report(rep, results, output)
     except (DataError, ConfigError, ValueError, ImportError, OSError) as e:
         _fail(str(e))
-    console.print(markdown(rep))
-    console.print(f"wrote {out}/report.md, report.json, per_frame.csv")
+    console.print(markdown(rep), soft_wrap=True, highlight=False, markup=False)
+    console.print(f"wrote {out}/report.md, report.json, per_frame.csv", soft_wrap=True)
 
 
 def _register_sim() -> None:

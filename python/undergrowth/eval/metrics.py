@@ -10,6 +10,9 @@ that add up over frames, sequences and workers; ``scores`` turns counts into the
     traversable_*   truth: ground plus low vegetation; prediction: not critical, rating < 0.5
     solid_recall    truth solid points within ``near`` m and below the vehicle's top, found
                     critical
+    solid_flagged   ... found critical or to be tested with the bumper (rating >= 0.5: the
+                    robot does not drive on at speed); for peers the same as solid_recall
+    flagged_grass   share of grass points within ``near`` m rated >= 0.5 (the robot creeps)
     false_critical_ground / _grass / _vegetation   share of those points within ``near`` m
                     called critical (vegetation: the low, drivable part)
     negative_recall, overhang_recall   (simulator) truth negative / low-branch points within
@@ -34,15 +37,19 @@ __all__ = ["Counts", "Prediction", "Scope", "count", "prf", "scores"]
 
 @dataclass
 class Prediction:
-    """A system's per-point verdicts, each (N,) bool aligned with the frame's points."""
+    """A system's per-point verdicts, each (N,) bool aligned with the frame's points.
+    ``caution``: critical or to be tested by touch (default: ``critical``)."""
 
     ground: np.ndarray
     traversable: np.ndarray
     critical: np.ndarray
+    caution: np.ndarray | None = None
 
     def __post_init__(self) -> None:
+        if self.caution is None:
+            self.caution = self.critical
         n = None
-        for name in ("ground", "traversable", "critical"):
+        for name in ("ground", "traversable", "critical", "caution"):
             a = np.asarray(getattr(self, name))
             if a.ndim != 1:
                 raise ValueError(f"Prediction.{name}: expected (N,), got shape {a.shape}")
@@ -80,6 +87,8 @@ COUNTERS = (
     "tr_fn",
     "solid",
     "solid_hit",
+    "solid_flag",
+    "grass_flag",
     "ground_near",
     "ground_fc",
     "grass_near",
@@ -108,6 +117,9 @@ class Counts:
 
     @classmethod
     def from_dict(cls, d: dict[str, int]) -> Counts:
+        missing = [k for k in COUNTERS if k not in d]
+        if missing:
+            raise ValueError(f"counts lack {', '.join(missing)}")
         return cls({k: int(d[k]) for k in COUNTERS}, int(d["frames"]))
 
     @classmethod
@@ -151,6 +163,8 @@ def count(truth: Truth, pred: Prediction, points, scope: Scope = Scope()) -> Cou
     crit = pred.critical
     solid = near & truth.solid & (pts[:, 2] <= scope.solid_top)
     c["solid"], c["solid_hit"] = _n(solid), _n(solid & crit)
+    c["solid_flag"] = _n(solid & (crit | pred.caution))
+    c["grass_flag"] = _n(near & truth.grass & (crit | pred.caution))
     for key, mask in (
         ("ground", truth.ground & ~truth.grass),
         ("grass", truth.grass),
@@ -184,6 +198,8 @@ def scores(c: Counts) -> dict[str, float]:
         for name, v in prf(n[f"{key}_tp"], n[f"{key}_fp"], n[f"{key}_fn"]).items():
             out[f"{prefix}_{name}"] = v
     out["solid_recall"] = _ratio(n["solid_hit"], n["solid"])
+    out["solid_flagged"] = _ratio(n["solid_flag"], n["solid"])
+    out["flagged_grass"] = _ratio(n["grass_flag"], n["grass_near"])
     out["false_critical_ground"] = _ratio(n["ground_fc"], n["ground_near"])
     out["false_critical_grass"] = _ratio(n["grass_fc"], n["grass_near"])
     out["false_critical_vegetation"] = _ratio(n["veg_fc"], n["veg_near"])

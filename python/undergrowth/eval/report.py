@@ -30,10 +30,12 @@ COLUMNS = (
     ("ground_b_f1", "ground F1 (low veg. = ground)", "pct"),
     ("traversable_f1", "traversable F1", "pct"),
     ("solid_recall", "solid recall <=15 m", "pct"),
+    ("solid_flagged", "solid avoided or touched", "pct"),
     ("object_recall", "objects found", "pct"),
     ("false_critical_grass", "false critical: grass", "pct"),
     ("false_critical_ground", "false critical: ground", "pct"),
     ("false_critical_vegetation", "false critical: low veg.", "pct"),
+    ("flagged_grass", "grass to touch", "pct"),
 )
 SIM_COLUMNS = (
     ("negative_recall", "negative recall", "pct"),
@@ -159,8 +161,8 @@ def markdown(rep: dict[str, Any]) -> str:
         lines += ["", f"## Map against the truth map: {name} (cells, all checkpoints)", ""]
         lines += [
             "| band [m] | known cells | truth critical | found | our critical | false | "
-            "false-critical rate |",
-            "|---|---|---|---|---|---|---|",
+            "false-critical rate | false, by our type |",
+            "|---|---|---|---|---|---|---|---|",
         ]
         for b in bands:
             rate = b["false"] / b["truth_free"] if b["truth_free"] else math.nan
@@ -168,7 +170,8 @@ def markdown(rep: dict[str, Any]) -> str:
             lines.append(
                 f"| {b['band'][0]:g}-{b['band'][1]:g} | {b['cells']} | "
                 f"{b['truth_critical']} | {b['found']} ({_fmt(rec, 'pct')} %) | "
-                f"{b['ours_critical']} | {b['false']} | {_fmt(rate, 'pct')} % |"
+                f"{b['ours_critical']} | {b['false']} | {_fmt(rate, 'pct')} % | "
+                f"{_by_type(b.get('false_by_type', []))} |"
             )
     lines += [
         "",
@@ -177,6 +180,13 @@ def markdown(rep: dict[str, Any]) -> str:
         "",
     ]
     return "\n".join(lines)
+
+
+def _by_type(counts: list[int]) -> str:
+    from undergrowth import Obstacle
+
+    parts = [f"{Obstacle(i).name.lower()} {c}" for i, c in enumerate(counts) if c > 0]
+    return ", ".join(parts) or "-"
 
 
 def _per_frame_csv(path: Path, results: list[SourceResult]) -> None:

@@ -212,10 +212,12 @@ def map_bands(pipe, truth_map, centre: np.ndarray, bands=BANDS) -> list[dict[str
         for dc in (-1, 0, 1):
             dil |= np.roll(np.roll(critical, dr, axis=0), dc, axis=1)
     o_crit, o_near = critical[rows, cols], dil[rows, cols]
+    kind = np.nan_to_num(ours["obstacle"][rows, cols]).astype(int)
     d = np.hypot(xs - centre[0], ys - centre[1])
     out = []
     for lo, hi in bands:
         b = (d >= lo) & (d < hi)
+        false_kind = np.bincount(kind[b & o_crit & ~t_near], minlength=8)[:8]
         out.append(
             {
                 "band": [lo, hi],
@@ -225,6 +227,8 @@ def map_bands(pipe, truth_map, centre: np.ndarray, bands=BANDS) -> list[dict[str
                 "ours_critical": int((b & o_crit).sum()),
                 "false": int((b & o_crit & ~t_near).sum()),
                 "truth_free": int((b & ~t_near).sum()),
+                # our false critical cells by the map's obstacle type (ug.Obstacle values)
+                "false_by_type": [int(v) for v in false_kind],
             }
         )
     return out
@@ -307,9 +311,13 @@ def evaluate_source(spec: SourceSpec) -> SourceResult:
 def _add_bands(a: list[dict[str, Any]], b: list[dict[str, Any]]) -> list[dict[str, Any]]:
     if not a:
         return b
-    return [
-        {k: (x[k] if k == "band" else x[k] + y[k]) for k in x} for x, y in zip(a, b, strict=True)
-    ]
+
+    def add(k, u, v):
+        if k == "band":
+            return u
+        return [p + q for p, q in zip(u, v, strict=True)] if isinstance(u, list) else u + v
+
+    return [{k: add(k, x[k], y[k]) for k in x} for x, y in zip(a, b, strict=True)]
 
 
 def _hidden_rocks(world) -> list[int]:

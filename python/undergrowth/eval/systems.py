@@ -116,7 +116,10 @@ class Undergrowth(System):
             & (res.obstacle != Obstacle.HARMLESS_OVERHANG)
         )
         pred = Prediction(
-            ground=label == PointClass.GROUND, traversable=traversable, critical=res.critical
+            ground=label == PointClass.GROUND,
+            traversable=traversable,
+            critical=res.critical,
+            caution=res.critical | (res.rating >= 0.5),
         )
         return pred, {"analysis": res.timing["analysis"], "pipeline": res.timing["total"]}
 
