@@ -293,3 +293,45 @@ def test_cli_eval_on_a_scenario_prints_the_table(tmp_path):
                             "undergrowth,naive", "-o", str(tmp_path)])  # fmt: skip
     assert r.exit_code == 0, r.output
     assert "| naive |" in r.output and "Map against the truth map" in r.output
+
+
+def _rellis_from_sim(tmp_path, frames=2):
+    """Off-road frames with grass in the RELLIS-3D layout, made by the simulator (OS1-64)."""
+    from undergrowth import sim
+    from undergrowth.sim.export import save_rellis
+
+    world = sim.load_scenario("forest_edge", seed=0)
+    s = sim.sensor("os1_64")
+    seq = tmp_path / "00000"
+    poses = []
+    for k in range(frames):
+        vehicle = world.vehicle_pose(1.0 * k, 0.0, 0.0)
+        mount = world.sensor_pose(vehicle)
+        save_rellis(seq, k, world.scan(s, mount, 0.1 * k), world.reflectivity)
+        poses.append(mount[:3].ravel())
+    np.savetxt(seq / "poses.txt", poses)
+    return seq
+
+
+def test_eval_reads_rellis_folders_and_scores_grass(tmp_path):
+    seq = _rellis_from_sim(tmp_path)
+    spec = ugeval.source_spec(str(seq), preset="ravon", systems=("undergrowth", "naive"))
+    assert spec.dataloader == "rellis"
+    res = ugeval.evaluate([spec])
+    s = ugeval.pooled(res)["systems"]
+    c = s["undergrowth"]["counts"]
+    assert c["frames"] == 2 and c["grass_near"] > 1000  # grass, labelled 3, was scored
+    assert s["undergrowth"]["false_critical_grass"] < 0.05
+    assert s["naive"]["false_critical_grass"] > 0.2  # the grid walls the grass in
+    assert s["undergrowth"]["traversable_f1"] > s["naive"]["traversable_f1"] + 0.03
+
+
+def test_save_rellis_refuses_a_sensor_of_another_layout(tmp_path):
+    from undergrowth import sim
+    from undergrowth.sim.export import save_rellis
+
+    world = sim.load_scenario("forest_edge", seed=0)
+    scan = world.scan(sim.sensor("hdl64"), world.sensor_pose(), 0.0)
+    with pytest.raises(ValueError, match="os1_64"):
+        save_rellis(tmp_path, 0, scan, world.reflectivity)
+    assert not list(tmp_path.rglob("*.bin"))

@@ -83,3 +83,54 @@ def save_kitti(
     instance = np.where(scan.object >= 0, scan.object + 1, 0)
     label_path = write_label(stem.with_suffix(".label"), encode_labels(scan.truth, instance))
     return bin_path, label_path
+
+
+#: RELLIS-3D ontology ids for simulated returns (``save_rellis``).
+RELLIS_IDS = {"dirt": 1, "grass": 3, "tree": 4, "water": 31, "bush": 19, "rubble": 34}
+
+
+def rellis_labels(scan: Scan) -> np.ndarray:
+    """(N,) uint32 RELLIS-3D ids of a simulated scan: terrain dirt (water where the material
+    is water), grass layer grass, bushes and low leaves bush, wood and canopy tree, rock
+    rubble."""
+    from undergrowth import Obstacle
+    from undergrowth.sim.results import GRASS_LAYER, GROUND
+
+    names = np.array(scan.materials)[scan.material]
+    out = np.full(len(scan), RELLIS_IDS["rubble"], dtype=np.uint32)
+    out[names == "wood"] = RELLIS_IDS["tree"]
+    out[names == "leaves"] = RELLIS_IDS["tree"]
+    veg = (scan.truth == Obstacle.VEGETATION) & (scan.object >= 0)
+    out[veg] = RELLIS_IDS["bush"]
+    out[scan.object == GRASS_LAYER] = RELLIS_IDS["grass"]
+    ground = scan.object == GROUND
+    out[ground] = RELLIS_IDS["dirt"]
+    out[ground & (names == "water")] = RELLIS_IDS["water"]
+    return out
+
+
+def save_rellis(folder: str | os.PathLike[str], frame: int, scan: Scan,
+                reflectivity: np.ndarray) -> tuple[Path, Path]:  # fmt: skip
+    """Writes a simulated Ouster OS1-64 frame in the RELLIS-3D layout: the range image
+    ``os1_cloud_node_kitti_bin/NNNNNN.bin`` (index = column * 64 + ring, empty pixels zero)
+    and ``os1_cloud_node_semantickitti_label_id/NNNNNN.label`` (``rellis_labels``)."""
+    from undergrowth.io.rellis import COLUMNS, LABELS, RINGS, SCANS
+
+    col, ring = np.asarray(scan.column), np.asarray(scan.ring)
+    if len(scan) and (col.max() >= COLUMNS or ring.max() >= RINGS or col.min() < 0):
+        raise ValueError(f"save_rellis: needs a {RINGS} x {COLUMNS} sensor (os1_64), got "
+                         f"{scan.sensor}")  # fmt: skip
+    folder = Path(folder)
+    (folder / SCANS).mkdir(parents=True, exist_ok=True)
+    image = np.zeros((COLUMNS * RINGS, 4), dtype="<f4")
+    labels = np.zeros(COLUMNS * RINGS, dtype="<u4")  # void where nothing returned
+    index = col * RINGS + ring
+    image[index, :3] = scan.points
+    image[index, 3] = np.asarray(reflectivity, dtype=np.float32)[scan.material]
+    labels[index] = rellis_labels(scan)
+    bin_path = folder / SCANS / f"{frame:06d}.bin"
+    tmp = bin_path.with_name(f".{bin_path.name}.tmp")
+    image.tofile(tmp)
+    os.replace(tmp, bin_path)
+    label_path = write_label(folder / LABELS / f"{frame:06d}.label", labels)
+    return bin_path, label_path
