@@ -205,6 +205,8 @@ def test_eval_on_two_real_frames_end_to_end(tmp_path, shared_data):
     assert rep["timing"]["pipeline"]["ms_median"] > 0
     md = (out / "report.md").read_text()
     assert "| undergrowth |" in md and "ground F1" in md
+    assert (out / "scores.png").stat().st_size > 10_000
+    assert (out / "compare_00.png").stat().st_size > 10_000
     rows = (out / "per_frame.csv").read_text().splitlines()
     assert len(rows) == 1 + 2 * len(systems)
     assert not list(tmp_path.glob("*.incomplete"))

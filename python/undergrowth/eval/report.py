@@ -1,6 +1,7 @@
 """The evaluation report: ``report.json`` (everything) and ``report.md`` (the tables).
 
-    results/eval_<timestamp>/report.md, report.json, per_frame.csv
+    results/eval_<timestamp>/report.md, report.json, per_frame.csv,
+                             scores.png, compare_<source>.png (its last frame per system)
     results/eval_latest -> eval_<timestamp>
 
 Written into ``eval_<timestamp>.incomplete`` and renamed when complete.
@@ -227,6 +228,14 @@ def write_report(rep: dict[str, Any], results: list[SourceResult], output: Path)
     atomic_write_text(work / "report.json", json.dumps(rep, indent=1) + "\n")
     atomic_write_text(work / "report.md", markdown(rep))
     _per_frame_csv(work / "per_frame.csv", results)
+    from undergrowth.eval.figures import compare_figure, scores_figure
+
+    scores_figure(work / "scores.png", rep, title=", ".join(s["name"] for s in rep["sources"]))
+    for r in results:
+        if r.snapshot is not None:
+            compare_figure(work / f"compare_{r.name}.png", r.snapshot,
+                           title=f"{r.name}, frame {r.snapshot['frame']}: critical red, "
+                                 "traversable green")  # fmt: skip
     os.replace(work, out)
     _link_latest(root, out, name="eval_latest")
     return out

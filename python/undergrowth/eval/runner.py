@@ -77,9 +77,12 @@ class SourceResult:
     hidden_rocks: list[int] = field(default_factory=list)
     map_bands: list[dict[str, Any]] = field(default_factory=list)
     seconds: float = 0.0
+    snapshot: dict[str, Any] | None = None  # the last frame, for the comparison picture
 
     def as_dict(self) -> dict[str, Any]:
-        return asdict(self)
+        d = asdict(self)
+        d.pop("snapshot")
+        return d
 
 
 def source_spec(text: str, **options: Any) -> SourceSpec:
@@ -283,14 +286,19 @@ def evaluate_source(spec: SourceSpec) -> SourceResult:
             & (truth.solid | truth.tactile)
             & (pts[:, 2] <= scope.solid_top)
         )
+        snap: dict[str, Any] = {}
         for s in systems:
             pred, ms = s.predict(frame)
+            snap[s.name] = {"critical": pred.critical, "traversable": pred.traversable}
             c = count(truth, pred, pts, scope)
             totals[s.name] = totals[s.name] + c
             out.per_frame.setdefault(s.name, []).append(c.n)
             for stage, v in ms.items():
                 out.ms.setdefault(stage, []).append(float(v))
             _tally_objects(tallies[s.name], truth, pred.critical, scored)
+        out.snapshot = {"points": pts[:, :2].astype(np.float32), "systems": snap,
+                        "truth_solid": truth.solid | truth.negative,
+                        "truth_traversable": truth.traversable, "frame": frame.name}  # fmt: skip
         if sim_state is not None:
             vehicle = sim_state[1]
             if ours is not None and spec.map_every > 0 and k % spec.map_every == 0 and k > 0:
