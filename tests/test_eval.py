@@ -223,6 +223,29 @@ def test_patchwork_is_scored_with_the_same_code(shared_data):
     assert t["analysis"]["x_patchworkpp"] > 0
 
 
+def test_linefit_is_scored_with_the_same_code(shared_data):
+    pytest.importorskip("linefit", reason="LineFit (extra 'bench') not installed")
+    spec = ugeval.source_spec(str(shared_data / "semantickitti/sequences/00"), frames="0:1",
+                              systems=("linefit",))  # fmt: skip
+    res = ugeval.evaluate([spec])
+    s = ugeval.pooled(res)["systems"]["linefit"]
+    assert s["ground_a_f1"] > 0.9 and s["counts"]["frames"] == 1
+    assert res[0].ms["linefit"][0] > 0
+
+
+def test_missing_peers_are_left_out_with_a_hint(monkeypatch):
+    import importlib.util
+
+    from undergrowth.eval.systems import available
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec",
+                        lambda name, *a: None if name == "linefit" else real(name, *a))  # fmt: skip
+    names, hints = available(("undergrowth", "linefit", "naive"))
+    assert names == ("undergrowth", "naive")
+    assert len(hints) == 1 and "pip install 'undergrowth[bench]'" in hints[0]
+
+
 def _sim_spec(frames="0:3", **kw):
     return ugeval.source_spec("forest_edge", frames=frames, systems=("undergrowth", "naive"), **kw)
 

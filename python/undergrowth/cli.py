@@ -227,7 +227,7 @@ def eval_command(
     preset: str | None = typer.Option(None, "--preset", help="ravon, kitti or rellis."),
     config: Path | None = typer.Option(None, "--config", "-c", help="Configuration YAML."),
     systems: str = typer.Option(
-        "undergrowth,patchworkpp,naive", "--systems", help="Comma-separated systems to score."
+        "undergrowth,patchworkpp,linefit,naive", "--systems", help="Comma-separated systems."
     ),
     max_range: float | None = typer.Option(
         None, "--range", help="Score points within this range [m] (default: scan.max_range)."
@@ -252,20 +252,16 @@ def eval_command(
     from undergrowth.config import ConfigError
     from undergrowth.eval import evaluate, source_spec
     from undergrowth.eval.report import build_report, markdown, write_report
-    from undergrowth.eval.systems import SYSTEMS
+    from undergrowth.eval.systems import SYSTEMS, available
     from undergrowth.io import DataError
 
     names = tuple(s.strip() for s in systems.split(",") if s.strip())
     bad = [n for n in names if n not in SYSTEMS]
     if bad or not names:
         _fail(f"--systems: unknown {', '.join(bad) or '(none)'}; choose from {', '.join(SYSTEMS)}")
-    if "patchworkpp" in names:
-        try:
-            import pypatchworkpp  # noqa: F401
-        except ImportError:
-            err_console.print("Patchwork++ not installed (pip install 'undergrowth[bench]'): "
-                              "scoring without it")  # fmt: skip
-            names = tuple(n for n in names if n != "patchworkpp")
+    names, hints = available(names)
+    for hint in hints:
+        err_console.print(hint)
     try:
         specs = [source_spec(d, dataloader=dataloader, frames=frames, preset=preset,
                              config=str(config) if config else None, systems=names,

@@ -20,7 +20,12 @@ BARS = (
     ("solid_flagged", "solid avoided or touched"),
     ("false_critical_grass", "false critical on grass (lower is better)"),
 )
-SYSTEM_COLORS = {"undergrowth": "#2e7d32", "patchworkpp": "#1565c0", "naive": "#9e9e9e"}
+SYSTEM_COLORS = {
+    "undergrowth": "#2e7d32",
+    "patchworkpp": "#1565c0",
+    "linefit": "#6a1b9a",
+    "naive": "#9e9e9e",
+}
 
 
 def scores_figure(path: Path, rep: dict[str, Any], title: str = "") -> Path:

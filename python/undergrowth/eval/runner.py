@@ -8,6 +8,7 @@ after the other, and is timed on each.
 
 from __future__ import annotations
 
+import logging
 import math
 import statistics
 import time
@@ -19,9 +20,11 @@ import numpy as np
 
 from undergrowth.config import Config
 from undergrowth.eval.metrics import Counts, Scope, count, scores
-from undergrowth.eval.systems import SYSTEMS, EvalFrame, make
+from undergrowth.eval.systems import SYSTEMS, EvalFrame, available, make
 from undergrowth.eval.truth import Truth, rellis_truth, semantickitti_truth, sim_truth
 from undergrowth.run import PRESET_OF_LOADER, parse_frames
+
+log = logging.getLogger(__name__)
 
 __all__ = ["BANDS", "SourceResult", "SourceSpec", "evaluate", "evaluate_source", "source_spec"]
 
@@ -52,7 +55,7 @@ class SourceSpec:
     frames: str | None = None
     preset: str | None = None
     config: str | None = None
-    systems: tuple[str, ...] = SYSTEMS
+    systems: tuple[str, ...] | None = None  # None: every system whose package is installed
     max_range: float | None = None
     near: float = 15.0
     map_every: int = 10
@@ -262,9 +265,14 @@ def evaluate_source(spec: SourceSpec) -> SourceResult:
         near=min(spec.near, max_range),
         solid_top=float(cfg.vehicle.height - cfg.mount.z),
     )
+    names = spec.systems
+    if names is None:
+        names, hints = available(SYSTEMS)
+        for hint in hints:
+            log.info(hint)
     systems = [
         make(n, cfg, **({"intensity": spec.kind == "dataset"} if n == "patchworkpp" else {}))
-        for n in spec.systems
+        for n in names
     ]
     out = SourceResult(
         name=spec.name, kind=spec.kind, loader=loader, preset=preset, scope=asdict(scope)

@@ -4,6 +4,8 @@
     patchworkpp   Patchwork++ (``pypatchworkpp``, extra ``bench``): ground / non-ground;
                   non-ground points below the vehicle's top are obstacles (as a costmap with
                   a maximum obstacle height would read it), ground is traversable
+    linefit       LineFit (Himmelsbach et al. 2010, ``linefit``, extra ``bench``): line fits
+                  per angular segment; read like Patchwork++
     naive         a height-above-lowest-point grid (0.5 m cells): a cell whose points rise
                   more than 0.3 m above its lowest point is an obstacle; the baseline that
                   calls tall grass a wall
@@ -26,7 +28,18 @@ import numpy as np
 from undergrowth.config import Config
 from undergrowth.eval.metrics import Prediction
 
-__all__ = ["SYSTEMS", "EvalFrame", "NaiveGrid", "Patchwork", "System", "Undergrowth", "make"]
+__all__ = [
+    "OPTIONAL",
+    "SYSTEMS",
+    "EvalFrame",
+    "LineFit",
+    "NaiveGrid",
+    "Patchwork",
+    "System",
+    "Undergrowth",
+    "available",
+    "make",
+]
 
 _INSTALL_BENCH = "pip install 'undergrowth[bench]'  (or: pip install pypatchworkpp)"
 
@@ -161,6 +174,62 @@ class Patchwork(System):
         return Prediction(ground=ground, traversable=ground, critical=critical), {"patchworkpp": ms}
 
 
+#: LineFit's parameters: the values its authors publish for spinning LiDARs on cars (the
+#: binding's example configurations), the sensor height from the preset, one thread like
+#: every other system here.
+LINEFIT_PARAMS = {
+    "segments": {"r_min": 0.1, "r_max": 100.0, "n_segments": 360, "n_bins": 160},
+    "ground": {
+        "min_slope": 0.0,
+        "max_slope": 0.1,
+        "long_threshold": 2.0,
+        "max_long_height": 0.2,
+        "max_start_height": 0.2,
+        "max_fit_error": 0.1,
+        "max_dist_to_line": 0.2,
+        "line_search_angle": 2.0,
+    },
+    "general": {"n_threads": 1, "verbose": "false"},
+}
+
+
+class LineFit(System):
+    """LineFit ground segmentation (``linefit`` on PyPI), configured for the sensor height."""
+
+    name = "linefit"
+
+    def __init__(self, config: Config) -> None:
+        try:
+            import linefit
+        except ImportError:
+            raise ImportError(f"LineFit is not installed: {_INSTALL_BENCH}") from None
+        import tempfile
+
+        lines = ["[important]", f"height = {float(config.mount.z)}"]
+        for section, values in LINEFIT_PARAMS.items():
+            lines.append(f"[{section}]")
+            lines += [f"{k} = {v}" for k, v in values.items()]
+        self.solid_top = _solid_top(config)
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "linefit.toml")
+            with open(path, "w") as f:
+                f.write("\n".join(lines) + "\n")
+            with _quiet_stdout():  # it prints its parameters
+                self._seg = linefit.ground_seg(path)
+
+    def predict(self, frame: EvalFrame) -> tuple[Prediction, dict[str, float]]:
+        pts = np.asarray(frame.points, dtype=np.float64)
+        ok = np.isfinite(pts).all(axis=1)
+        t0 = time.perf_counter()
+        with _quiet_stdout():
+            lab = np.asarray(self._seg.run(np.ascontiguousarray(pts[ok])), dtype=bool)
+        ms = 1e3 * (time.perf_counter() - t0)
+        ground = np.zeros(len(pts), dtype=bool)
+        ground[ok] = lab
+        critical = ok & ~ground & (pts[:, 2] <= self.solid_top)
+        return Prediction(ground=ground, traversable=ground, critical=critical), {"linefit": ms}
+
+
 class NaiveGrid(System):
     """Height above the lowest point of each cell. Ground: within ``ground_band`` of the
     lowest point; obstacle cell: some point (below the vehicle's top) more than ``step`` above
@@ -200,7 +269,9 @@ class NaiveGrid(System):
         return Prediction(ground=ground, traversable=traversable, critical=critical), {"naive": ms}
 
 
-SYSTEMS = ("undergrowth", "patchworkpp", "naive")
+SYSTEMS = ("undergrowth", "patchworkpp", "linefit", "naive")
+#: The peers that are optional extras, by the module they need.
+OPTIONAL = {"patchworkpp": "pypatchworkpp", "linefit": "linefit"}
 
 
 def make(name: str, config: Config, **options: Any) -> System:
@@ -209,6 +280,24 @@ def make(name: str, config: Config, **options: Any) -> System:
         return Undergrowth(config)
     if name == "patchworkpp":
         return Patchwork(config, **options)
+    if name == "linefit":
+        return LineFit(config)
     if name == "naive":
         return NaiveGrid(config)
     raise ValueError(f"unknown system {name!r}; one of {', '.join(SYSTEMS)}")
+
+
+def available(names) -> tuple[tuple[str, ...], list[str]]:
+    """(the names whose packages import, hints for those that do not)."""
+    import importlib.util
+
+    keep, hints = [], []
+    for n in names:
+        module = OPTIONAL.get(n)
+        if module is not None and importlib.util.find_spec(module) is None:
+            hints.append(
+                f"{n} not installed (pip install 'undergrowth[bench]'): scoring without it"
+            )
+        else:
+            keep.append(n)
+    return tuple(keep), hints

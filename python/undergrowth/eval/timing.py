@@ -21,7 +21,7 @@ import numpy as np
 __all__ = ["ISOLATED", "measure", "measure_all"]
 
 #: What --timing measures: our scan analysis alone, our pipeline, the peers.
-ISOLATED = ("analysis", "pipeline", "patchworkpp", "naive")
+ISOLATED = ("analysis", "pipeline", "patchworkpp", "linefit", "naive")
 
 
 def _status_mib(key: str) -> float | None:
