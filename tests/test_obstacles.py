@@ -219,3 +219,58 @@ def test_grass_rarely_yields_a_critical_point(beams):
         scan = synthetic_scan("grass", seed=seed, beams=beams)
         hits += bool(a.analyze_scan(scan.points, scan.sensor).critical.any())
     assert hits / len(seeds) <= GRASS_CRITICAL_RATE[beams]
+
+
+def _drive_frames(spec, seed, xs, sensor="hdl64"):
+    """Whole HDL-64 frames at RAVON's mount from x = xs along y = 0 of a simulated world."""
+    world = ug.sim.load_scenario(spec, seed)
+    s = ug.sim.sensor(sensor)
+    a = ug.ScanAnalyzer(world.config)
+    for x in xs:
+        vehicle = world.vehicle_pose(x, 0.0, 0.0)
+        vs = np.linalg.inv(vehicle) @ world.sensor_pose(vehicle)
+        scan = world.scan(s, world.sensor_pose(vehicle), 0.0)
+        pts = scan.points @ vs[:3, :3].T + vs[:3, 3]
+        yield scan, pts, a.analyze_cloud(pts, vs[:3, 3], column=scan.column)
+
+
+def test_gaps_behind_tall_grass_are_not_holes():
+    # Tall dense grass: the surface rides on grass tops, beams between them reach the ground,
+    # and the grass shadows long gaps. A far return lying on or in the grass, no lower than the
+    # ground seen through it before the gap, is no hole (FlagHoles in terrain.cpp).
+    spec = {
+        "name": "meadow",
+        "extent": [-6, 30, -10, 10],
+        "terrain": {"resolution": 0.1},
+        "objects": [grass_area(0.55, 1.2, center=(12, 0), size=(36, 20), noise=0.3)],
+    }
+    negative = total = 0
+    for _, pts, res in _drive_frames(spec, 3, xs=[0.0, 4.0, 8.0]):
+        near = np.hypot(pts[:, 0], pts[:, 1]) < 15.0
+        negative += int(np.sum(res.obstacle[near] == OB.NEGATIVE))
+        total += int(near.sum())
+    assert negative <= 2e-4 * total  # 0.07 % before the rule, 0.02 % with it (meadow scenario)
+
+
+def test_a_ditch_between_grassy_banks_stays_negative():
+    spec = {
+        "name": "ditch",
+        "extent": [-6, 30, -10, 10],
+        "terrain": {"resolution": 0.1},
+        "features": [{"type": "ditch", "points": [[9, -10], [9, 10]], "width": 1.4, "depth": 0.9}],
+        "objects": [grass_area(0.4, 1.0, center=(9, 0), size=(5, 20))],
+    }
+    # From 5 and 7 m before it (the HDL-64's lowest beam meets the ground 3 m out: closer,
+    # the map remembers it). Along the track, NEGATIVE points lie in the ditch and on its rims.
+    for x, (_, pts, res) in zip([2.0, 4.0], _drive_frames(spec, 4, xs=[2.0, 4.0]), strict=True):
+        track = (np.abs(pts[:, 1]) < 1.5) & (pts[:, 0] > 0) & (pts[:, 0] < 15)
+        rims = np.abs(pts[:, 0] + x - 9.0) < 1.2
+        negative = res.obstacle == OB.NEGATIVE
+        assert np.sum(track & rims & negative) >= 20
+        assert np.sum(track & ~rims & negative) <= 0.1 * np.sum(track & rims & negative)
+
+
+def grass_area(height, density, center, size, noise=0.0) -> dict:
+    area = {"center": list(center), "size": list(size)}
+    return {"type": "grass", "area": area, "height": height, "density": density,
+            "height_noise": noise}  # fmt: skip

@@ -126,6 +126,19 @@ bool ShallowFloor(const ColumnData& col, std::size_t b, Level level, const Analy
            level(far.s) - z_lo <= a.max_step;
 }
 
+// [m] the lowest return at or under the surface over `length` [m] before the edge (the edge
+// itself included). In grass the surface rides on grass tops while beams between them reach
+// down to the ground; a road or mown meadow before a ditch shows nothing lower than its edge.
+float LowestBefore(const ColumnData& col, std::size_t edge, float length) {
+    const float s0 = col.p[edge].s - length;
+    float lowest = col.p[edge].z;
+    for (std::size_t i = edge + 1; i-- > 0 && col.p[i].s >= s0;) {
+        if (col.cls[i] == PointClass::kSky || col.cls[i] == PointClass::kFarGround) continue;
+        lowest = std::min(lowest, col.p[i].z);
+    }
+    return lowest;
+}
+
 void FlagHoles(ColumnData* col, const AnalysisParams& a) {
     const std::size_t n = col->size();
     std::ptrdiff_t prev = -1;  // previous ground-level point
@@ -155,7 +168,14 @@ void FlagHoles(ColumnData* col, const AnalysisParams& a) {
                 auto level = [&ap, &edge](float s) {
                     return std::min(edge.z, ap.line.a + ap.line.b * s);
                 };
-                if (far.z < level(far.s) - margin && !ShallowFloor(*col, b, level, a)) {
+                // And deeper than the beams already reached before the edge, over two vehicle
+                // lengths: behind grass tops the far return lies on or in the grass, no lower
+                // than the ground seen through it. (On a slope up to a ditch this asks a far
+                // wall seen from afar to lie lower than the approach two lengths back; close
+                // by, where the beams reach deep into the ditch, it still does.)
+                const float seen = LowestBefore(*col, e, 2.0F * a.window_length);
+                if (far.z < level(far.s) - margin && far.z < seen - a.bands.ground_band &&
+                    !ShallowFloor(*col, b, level, a)) {
                     col->flags[e] |= kFlagNegative;
                     // The far wall and rim: everything below the approach level just behind.
                     for (std::size_t m = b; m < n && col->p[m].s <= far.s + a.negative_length;
