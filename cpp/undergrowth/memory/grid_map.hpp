@@ -179,6 +179,7 @@ private:
     void UpdateGround(std::size_t s, const Cell& cell, double stamp);
     void UpdateParts(Index idx, std::size_t s, const Cell& cell, double stamp);
     void GroupWithNeighbours(Index idx, int slot);
+    void RefuteNegative(Index idx, std::size_t s, const Cell& cell);
     std::int32_t NewObject(std::int64_t element);
     void Join(std::int32_t a, std::int32_t b);
     std::int32_t Find(std::int32_t a) const;

@@ -7,7 +7,12 @@
 // solid is then decided afresh whenever the map is read, from the scans' verdict and the voxel
 // statistics together (see Summary), so a bush that beams keep passing turns from TACTILE to
 // VEGETATION as the passes accumulate, and a "grass" that never lets a beam through turns
-// TACTILE.
+// TACTILE. One exception to the union: a NEGATIVE part stands for a floor nobody saw, so it is
+// refuted, and cleared, by a later scan that puts at least three returns of unflagged ground
+// into the field and none of a negative obstacle, at a height no lower than half the wheels'
+// step below the highest ground known within a metre, allowing for that ground's slope
+// (RefuteNegative). Grass shadows and the far side of a crest seen from afar thus vanish once
+// the robot sees them; the floor of a real ditch lies deeper, and its returns are flagged.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -112,6 +117,35 @@ void GridMap::UpdateParts(Index idx, std::size_t s, const Cell& cell, double sta
     }
 }
 
+void GridMap::RefuteNegative(Index idx, std::size_t s, const Cell& cell) {
+    constexpr int kMinGround = 3;
+    ObjectPart& part = fields_[s].parts[static_cast<int>(Slot::kNegative)];
+    if (part.Empty() || cell.ground < kMinGround ||
+        cell.parts[static_cast<int>(Slot::kNegative)].count > 0) {
+        return;
+    }
+    const float z = static_cast<float>(cell.z / cell.ground);
+    const double max_step = config_.vehicle.max_step;
+    const int reach = std::max(1, static_cast<int>(std::lround(1.0 / res_)));
+    float highest = -std::numeric_limits<float>::infinity();
+    for (int dr = -reach; dr <= reach; ++dr) {
+        for (int dc = -reach; dc <= reach; ++dc) {
+            const Index nb{idx.row + dr, idx.col + dc};
+            if (nb.row < 0 || nb.col < 0 || nb.row >= n_ || nb.col >= n_) continue;
+            const GroundInfo& g = At(nb).ground;
+            if (!std::isfinite(g.elevation)) continue;
+            // Where the ground slopes, a neighbour uphill lies higher by its slope.
+            const float fall = std::isfinite(g.slope) ? std::abs(std::tan(g.slope)) : 0.0F;
+            const float d = static_cast<float>(res_ * std::hypot(dr, dc));
+            highest = std::max(highest, g.elevation - fall * d);
+        }
+    }
+    if (std::isfinite(highest) && z < highest - 0.5F * static_cast<float>(max_step)) {
+        return;  // a floor below what the wheels step down to: the hole is real
+    }
+    part = ObjectPart{};
+}
+
 // Neighbouring fields of different scans are grouped if their obstacle characteristics agree:
 // the same slot and the same type, inside the same element.
 void GridMap::GroupWithNeighbours(Index idx, int slot) {
@@ -156,6 +190,11 @@ void GridMap::Insert(const MapFrame& frame) {
         const Index idx{(sr - row0_ + n_) % n_, (sc - col0_ + n_) % n_};
         UpdateGround(s, cell, frame.stamp);
         UpdateParts(idx, s, cell, frame.stamp);
+    }
+    for (std::size_t s : touched_) {  // after every field's ground of this scan is in
+        const int sr = static_cast<int>(s / n_);
+        const int sc = static_cast<int>(s % n_);
+        RefuteNegative({(sr - row0_ + n_) % n_, (sc - col0_ + n_) % n_}, s, cells_[s]);
     }
     for (std::size_t s : touched_) cells_[s] = Cell{};
     touched_.clear();

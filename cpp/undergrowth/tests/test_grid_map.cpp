@@ -124,6 +124,43 @@ TEST(GridMap, NewerGroundEvidenceUpdatesOlder) {
     EXPECT_EQ(m.At(idx).ground.scans, 2);
 }
 
+// A field flagged NEGATIVE (an unseen floor) at (3.1, 0.1), on level ground around it.
+GridMap MapWithUnseenFloor() {
+    GridMap m{Config()};
+    FrameBuilder a;
+    for (int k = -5; k <= 5; ++k) a.Ground(3.1 + 0.2 * k, 0.5);  // the ground around
+    a.Add(3.1, 0.1, -0.05, PointClass::kGround, Obstacle::kNegative, 0, 0.0);
+    m.Insert(a.Frame());
+    return m;
+}
+
+TEST(GridMap, GroundSeenLaterRefutesANegativeVerdict) {
+    GridMap m = MapWithUnseenFloor();
+    ASSERT_FALSE(PartAt(m, 3.1, 0.1, Slot::kNegative).Empty());
+    FrameBuilder two;  // two returns are not enough
+    two.Ground(3.05, 0.05).Ground(3.15, 0.15);
+    m.Insert(two.Frame());
+    EXPECT_FALSE(PartAt(m, 3.1, 0.1, Slot::kNegative).Empty());
+    FrameBuilder three;  // three level with the ground around clear it
+    three.Ground(3.05, 0.05).Ground(3.15, 0.15).Ground(3.1, 0.1);
+    m.Insert(three.Frame());
+    EXPECT_TRUE(PartAt(m, 3.1, 0.1, Slot::kNegative).Empty());
+    EXPECT_EQ(SummaryAt(m, 3.1, 0.1).type, Obstacle::kNone);
+}
+
+TEST(GridMap, AFloorDeeperThanHalfAStepKeepsTheNegativeVerdict) {
+    GridMap m = MapWithUnseenFloor();
+    FrameBuilder floor;  // 0.3 m below the ground around: a hole's floor
+    floor.Ground(3.05, 0.05, -0.3).Ground(3.15, 0.15, -0.3).Ground(3.1, 0.1, -0.3);
+    m.Insert(floor.Frame());
+    EXPECT_FALSE(PartAt(m, 3.1, 0.1, Slot::kNegative).Empty());
+    FrameBuilder both;  // nor is it refuted by a scan that also flags it
+    both.Ground(3.05, 0.05).Ground(3.15, 0.15).Ground(3.1, 0.1);
+    both.Add(3.12, 0.12, 0.0, PointClass::kGround, Obstacle::kNegative, 0, 0.0);
+    m.Insert(both.Frame());
+    EXPECT_FALSE(PartAt(m, 3.1, 0.1, Slot::kNegative).Empty());
+}
+
 TEST(GridMapGrouping, FieldsOfOneClusterOfOneScanAreOneObject) {
     GridMap m{Config()};
     m.Recentre(0.5, 0.5);
