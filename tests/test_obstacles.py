@@ -239,10 +239,10 @@ def test_gaps_behind_tall_grass_are_not_holes():
     # and the grass shadows long gaps. A far return lying on or in the grass, no lower than the
     # ground seen through it before the gap, is no hole (FlagHoles in terrain.cpp).
     spec = {
-        "name": "meadow",
-        "extent": [-6, 30, -10, 10],
+        "name": "meadow",  # wider than the 20 m the analysis looks: no edge of the grass in view
+        "extent": [-25, 45, -25, 25],
         "terrain": {"resolution": 0.1},
-        "objects": [grass_area(0.55, 1.2, center=(12, 0), size=(36, 20), noise=0.3)],
+        "objects": [grass_area(0.55, 1.2, center=(10, 0), size=(70, 50), noise=0.3)],
     }
     negative = total = 0
     for _, pts, res in _drive_frames(spec, 3, xs=[0.0, 4.0, 8.0]):

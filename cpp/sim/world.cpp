@@ -19,6 +19,30 @@ void CheckMaterial(std::uint8_t m, std::size_t count, const std::string& what) {
     }
 }
 
+// [m] where a descending ray meets the ground beyond the terrain's edge, which goes on level
+// with the edge where the ray leaves the terrain; infinite when it does not, or when the ray
+// starts outside. Without it a beam that leaves the world vanishes, and the analysis reads the
+// world's edge as a cliff with free space under everything in front of it.
+double BeyondEdge(const Heightfield& terrain, const Ray& ray) {
+    const TerrainData& d = terrain.data();
+    const double x1 = d.x0 + (d.nx - 1) * d.resolution;
+    const double y1 = d.y0 + (d.ny - 1) * d.resolution;
+    const Vec3& o = ray.origin;
+    if (!(ray.dir.z < 0.0) || o.x <= d.x0 || o.x >= x1 || o.y <= d.y0 || o.y >= y1) return kInf;
+    double t_exit = kInf;
+    if (ray.dir.x > 0.0) t_exit = std::min(t_exit, (x1 - o.x) / ray.dir.x);
+    if (ray.dir.x < 0.0) t_exit = std::min(t_exit, (d.x0 - o.x) / ray.dir.x);
+    if (ray.dir.y > 0.0) t_exit = std::min(t_exit, (y1 - o.y) / ray.dir.y);
+    if (ray.dir.y < 0.0) t_exit = std::min(t_exit, (d.y0 - o.y) / ray.dir.y);
+    if (!std::isfinite(t_exit)) return kInf;  // vertical: it meets the terrain itself
+    const Vec3 edge = ray.At(t_exit);
+    const double inset = 0.5 * d.resolution;
+    const double z = terrain.Height(std::clamp(edge.x, d.x0 + inset, x1 - inset),
+                                    std::clamp(edge.y, d.y0 + inset, y1 - inset));
+    if (!std::isfinite(z) || edge.z <= z) return kInf;  // the terrain itself was in the way
+    return t_exit + (z - edge.z) / ray.dir.z;
+}
+
 }  // namespace
 
 World::World(Heightfield terrain, std::vector<Primitive> shapes, std::vector<Appearance> looks,
@@ -83,6 +107,14 @@ Hit World::Cast(const Ray& ray, double t_max, std::uint64_t ray_key) const {
             best.source = kGround;
             best.material = ground_material_;
             best.truth = terrain_.data().truth[ground.cell];
+        }
+    } else if (best.source == kNoReturn) {
+        const double t = BeyondEdge(terrain_, ray);
+        if (t < best.t) {
+            best.t = t;
+            best.source = kGround;
+            best.material = ground_material_;
+            best.truth = static_cast<std::uint8_t>(Obstacle::kNone);
         }
     } else if (best.source >= 0) {
         const auto k = static_cast<std::size_t>(best.source);

@@ -26,17 +26,36 @@ TEST(Scanner, FlatGroundSeenByAVlp16) {
     const SensorModel s = Noiseless(Vlp16());
     ScanPoints out;
     CastScan(w, s, At(1.0, 2.0, 1.5), 0.0, 7, 0, &out);
-    // The 7 beams below the horizon (-1 to -15 deg) meet the ground within 100 m; above, none.
-    ASSERT_EQ(out.size(), static_cast<std::size_t>(7 * s.columns));
+    // The 8 beams below the horizon (-1 to -15 deg) meet the ground; above, none. The -1 deg
+    // beam meets it 86 m out, beyond the terrain's 50 m: the ground goes on level with the edge.
+    ASSERT_EQ(out.size(), static_cast<std::size_t>(8 * s.columns));
     for (std::size_t i = 0; i < out.size(); ++i) {
         EXPECT_NEAR(out.xyz[3 * i + 2], -1.5F, 1e-4F);
         const double e = s.elevation[out.ring[i]];
         EXPECT_NEAR(out.range[i], 1.5 / std::sin(-e), 1e-3 * out.range[i]);
         EXPECT_EQ(out.source[i], kGround);
         EXPECT_EQ(out.truth[i], 0);
-        EXPECT_GE(out.ring[i], 9);
+        EXPECT_GE(out.ring[i], 8);
     }
     EXPECT_NEAR(out.time.back(), 0.1 * (s.columns - 1) / s.columns, 1e-12);
+}
+
+TEST(Scanner, BeyondTheEdgeTheGroundGoesOnLevelWithIt) {
+    // Terrain rising 0.1 m per metre in x over [-50, 50]: at its edge x = 50 it stands 5 m up.
+    const World w = testing::MakeWorld(testing::MakeTerrain(
+        -50.0, -50.0, 0.5, 201, 201, [](double x, double) { return 0.1 * x; }));
+    Ray ray;
+    ray.origin = {40.0, 0.0, 6.0};
+    const double e = -2.0 * 3.14159265358979 / 180.0;  // 2 deg down, along +x
+    ray.dir = {std::cos(e), 0.0, std::sin(e)};
+    const Hit hit = w.Cast(ray, 200.0, 1);
+    // The ray passes the edge at 1 - 10 tan 2deg = 0.65 m over it and meets the plane z = 5 m.
+    ASSERT_EQ(hit.source, kGround);
+    EXPECT_NEAR(ray.At(hit.t).z, 5.0, 0.03);  // the edge height, half a node inside it
+    EXPECT_GT(ray.At(hit.t).x, 50.0);
+    EXPECT_EQ(hit.truth, 0);
+    ray.dir = {std::cos(e), 0.0, -std::sin(e)};  // rising: nothing
+    EXPECT_EQ(w.Cast(ray, 200.0, 1).source, kNoReturn);
 }
 
 TEST(Scanner, SameKeyIsBitIdenticalOtherKeyIsNot) {
