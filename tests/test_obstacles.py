@@ -274,3 +274,26 @@ def grass_area(height, density, center, size, noise=0.0) -> dict:
     area = {"center": list(center), "size": list(size)}
     return {"type": "grass", "area": area, "height": height, "density": density,
             "height_noise": noise}  # fmt: skip
+
+
+def test_grass_tops_seen_from_above_do_not_overhang_a_branch_over_grass_does():
+    # From a sparse multi-beam column, tall grass tops 5-6 m out come as small clusters split
+    # from the grass in front only along s; the next lower beams ended in that grass at their
+    # height, so nothing shows free space beneath them (ContinuesStructureBelow). Beneath a
+    # branch at 1.1 m the next beams pass on to grass 0.5 m lower.
+    base = {"extent": [-25, 45, -25, 25], "terrain": {"resolution": 0.1}}
+    tall = grass_area(0.6, 1.2, center=(10, 0), size=(70, 50), noise=0.2)
+    meadow = {**base, "name": "meadow", "objects": [tall]}
+    overhanging = total = 0
+    for _, pts, res in _drive_frames(meadow, 5, xs=[0.0, 3.0, 6.0]):
+        near = np.hypot(pts[:, 0], pts[:, 1]) < 8.0
+        overhanging += int(np.sum(res.obstacle[near] == OB.OVERHANGING))
+        total += int(near.sum())
+    assert overhanging <= 1e-3 * total
+    branch = {"type": "branch", "start": [6, -3, 1.1], "end": [6, 3, 1.1], "radius": 0.06}
+    grass = grass_area(0.5, 1.0, center=(10, 0), size=(70, 50))
+    grassy = {**base, "name": "branch", "objects": [grass, branch]}
+    for scan, _, res in _drive_frames(grassy, 6, xs=[0.0, 1.0]):
+        hit = scan.truth == OB.OVERHANGING
+        assert hit.sum() >= 5
+        assert np.mean(res.obstacle[hit] == OB.OVERHANGING) >= 0.8

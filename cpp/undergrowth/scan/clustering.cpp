@@ -58,7 +58,9 @@ bool TouchesGround(const ColumnData& col, std::size_t i) {
 }
 
 // Whether a far-ground cluster rests on other above-ground returns (grass tops over grass):
-// ground contact through them. Only one with nothing beneath it overhangs.
+// ground contact through them. Resting means touching: the returns beneath lie within the
+// clustering radius below its bottom, so a branch over grass half a metre lower still
+// overhangs. Only one with nothing just beneath it overhangs.
 bool RestsOnStructure(const ColumnData& col, const ClusterInfo& c, std::int32_t id) {
     auto first = std::lower_bound(col.p.begin(), col.p.end(), c.s_min - c.eps,
                                   [](const PlanePoint& p, float v) { return p.s < v; });
@@ -66,7 +68,30 @@ bool RestsOnStructure(const ColumnData& col, const ClusterInfo& c, std::int32_t 
          k < col.size() && col.p[k].s <= c.s_max + c.eps; ++k) {
         const bool below =
             col.cls[k] == PointClass::kNearGround || col.cls[k] == PointClass::kFarGround;
-        if (below && col.cluster[k] != id && col.p[k].z < c.z_min) return true;
+        if (below && col.cluster[k] != id && col.p[k].z < c.z_min &&
+            col.p[k].z >= c.z_min - c.eps) {
+            return true;
+        }
+    }
+    return false;
+}
+
+// Whether the next lower beams (within 2.5 beam gaps below the cluster's lowest return) ended
+// in above-ground structure near it, within 1.5 m along the column and no more than the
+// clustering radius below its bottom. Then nothing showed free space beneath it: it continues a
+// canopy seen from above (grass or bush tops, split from the rest only by the beams' sparse
+// sampling along s) and rests on what stopped those beams. Beneath a branch the next beams
+// pass on to the ground or to grass well below it.
+bool ContinuesStructureBelow(const ColumnData& col, const ClusterInfo& c) {
+    constexpr float kNear = 1.5F;  // [m] along the column
+    const float lowest = c.e_min - 2.5F * col.SpacingAt(c.e_min);
+    for (std::size_t i = 0; i < col.size(); ++i) {
+        const float e = col.elevation[i];
+        if (e >= c.e_min || e < lowest) continue;
+        const bool above =
+            col.cls[i] == PointClass::kNearGround || col.cls[i] == PointClass::kFarGround;
+        if (!above || col.p[i].s < c.s_min - kNear || col.p[i].s > c.s_max + kNear) continue;
+        if (col.p[i].z >= c.z_min - c.eps) return true;
     }
     return false;
 }
@@ -129,7 +154,8 @@ std::vector<ClusterInfo> Describe(const ColumnData& col, const AnalysisParams& a
     for (std::size_t c = 0; c < info.size(); ++c) {
         ClusterInfo& ci = info[c];
         if (ci.far && !ci.ground_contact) {
-            ci.ground_contact = RestsOnStructure(col, ci, static_cast<std::int32_t>(c));
+            ci.ground_contact = RestsOnStructure(col, ci, static_cast<std::int32_t>(c)) ||
+                                ContinuesStructureBelow(col, ci);
         }
     }
     JudgePermeability(col, a, &info);
