@@ -11,6 +11,7 @@
 #include <nanobind/stl/vector.h>
 
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <optional>
 #include <stdexcept>
@@ -426,8 +427,16 @@ ug::sensors::SectorRegion RegionFromDict(const nb::dict& d) {
     r.sector_width = get("sector_width", r.sector_width);
     r.range = get("range", r.range);
     r.x0 = get("x0", r.x0), r.x1 = get("x1", r.x1), r.y0 = get("y0", r.y0), r.y1 = get("y1", r.y1);
-    r.nx = static_cast<int>(get("nx", r.nx));
-    r.ny = static_cast<int>(get("ny", r.ny));
+    auto get_int = [&](const char* key, int fallback) {
+        const double v = get(key, fallback);
+        if (!(std::abs(v) <= 1e9) || v != std::floor(v)) {
+            throw std::invalid_argument("regions: '" + r.name + "' " + key +
+                                        " must be a whole number");
+        }
+        return static_cast<int>(v);
+    };
+    r.nx = get_int("nx", r.nx);
+    r.ny = get_int("ny", r.ny);
     return r;
 }
 

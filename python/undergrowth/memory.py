@@ -12,6 +12,8 @@ from typing import Any
 import numpy as np
 
 from undergrowth import _core
+from undergrowth._checks import as_points, as_vector3
+from undergrowth._core import Obstacle, PointClass
 from undergrowth.config import Config
 
 __all__ = ["GridMap", "LAYER_NAMES"]
@@ -112,24 +114,32 @@ class GridMap:
         xyz: (N, 3) world points; label, obstacle: (N,) PointClass / Obstacle values; cluster:
         (N,) per-frame cluster ids (-1 none); height: (N,) [m] over the load-bearing surface.
         """
-        pts = np.ascontiguousarray(xyz, dtype=np.float32).reshape(-1, 3)
+        pts = np.ascontiguousarray(as_points(xyz, "xyz"), dtype=np.float32)
         n = len(pts)
 
-        def arr(v, dtype, fill):
-            a = np.full(n, fill, dtype=dtype) if v is None else np.asarray(v, dtype=dtype)
+        def arr(v, dtype, fill, name):
+            a = np.full(n, fill, dtype=dtype) if v is None else np.asarray(v)
             if a.shape != (n,):
-                raise ValueError(f"insert: expected {n} values per array, got shape {a.shape}")
-            return np.ascontiguousarray(a)
+                raise ValueError(f"{name}: expected {n} values, one per point, got shape {a.shape}")
+            return np.ascontiguousarray(a, dtype=dtype)
+
+        def enum(v, top, name):
+            a = np.asarray(v)
+            if a.dtype.kind not in "iub":
+                raise TypeError(f"{name}: expected an integer array, got dtype {a.dtype}")
+            if a.size and (a.min() < 0 or a.max() > top):
+                raise ValueError(f"{name}: values must be in 0..{top}, got {a.min()}..{a.max()}")
+            return arr(a, np.uint8, 0, name)
 
         self._core.insert(
             pts,
-            arr(label, np.uint8, 0),
-            arr(obstacle, np.uint8, 0),
-            arr(cluster, np.int32, -1),
-            arr(height, np.float32, 0.0),
-            arr(slope, np.float32, np.nan),
-            arr(roughness, np.float32, np.nan),
-            [float(v) for v in sensor],
+            enum(label, int(PointClass.SKY), "label"),
+            enum(obstacle, int(Obstacle.STEP), "obstacle"),
+            arr(cluster, np.int32, -1, "cluster"),
+            arr(height, np.float32, 0.0, "height"),
+            arr(slope, np.float32, np.nan, "slope"),
+            arr(roughness, np.float32, np.nan, "roughness"),
+            as_vector3(sensor, "sensor").tolist(),
             float(stamp),
         )
 

@@ -67,6 +67,15 @@ void CheckRelations(const Config& c, std::vector<std::string>* errors) {
             "map.size: must be a whole number (3 or more) of elements of "
             "map.field_size * map.element_fields");
     require(c.map.FieldsPerSide() <= 4096, "map.size: at most 4096 fields per side");
+    // The voxel counters: fields x voxels per field, two uint16 each.
+    const double voxels = std::ceil(c.vehicle.height / c.map.voxel_size);
+    const double fields = static_cast<double>(c.map.FieldsPerSide()) * c.map.FieldsPerSide();
+    require(voxels <= 1024,
+            "map.voxel_size: vehicle.height / map.voxel_size must give at most 1024 voxels per "
+            "field");
+    require(voxels > 1024 || fields * voxels <= 268435456.0,
+            "map.voxel_size: the map's voxel counters would exceed 1 GiB (fields x voxels > "
+            "2^28); use larger voxels or a smaller map");
     require(c.map.size >= 2.0 * c.map.ElementSize() + 2.0 * c.map.centre_margin,
             "map.centre_margin: the centre area must fit well inside the map");
 }

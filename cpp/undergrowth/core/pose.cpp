@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "undergrowth/core/limits.hpp"
+
 namespace undergrowth {
 
 Pose Pose::FromMatrix(const double* m) {
@@ -72,6 +74,13 @@ std::array<double, 16> Pose::Matrix() const {
 std::string CheckRigid(const double* m, const char* name) {
     for (int k = 0; k < 16; ++k) {
         if (!std::isfinite(m[k])) return std::string(name) + ": must be finite";
+    }
+    if (!InWorld(m[3], m[7], m[11])) {
+        std::ostringstream os;
+        os << name << ": translation (" << m[3] << ", " << m[7] << ", " << m[11] << ") is beyond "
+           << kMaxCoordinate
+           << " m; shift georeferenced poses to a local origin (map storage is float32)";
+        return os.str();
     }
     if (std::abs(m[12]) > 1e-9 || std::abs(m[13]) > 1e-9 || std::abs(m[14]) > 1e-9 ||
         std::abs(m[15] - 1.0) > 1e-9) {

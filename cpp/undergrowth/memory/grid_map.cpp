@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
+
+#include "undergrowth/core/limits.hpp"
 
 namespace undergrowth::memory {
 
@@ -101,6 +104,12 @@ void GridMap::Place(double x, double y) {
 }
 
 int GridMap::Recentre(double x, double y) {
+    if (!InWorld(x) || !InWorld(y)) {
+        std::ostringstream os;
+        os << "recentre: (" << x << ", " << y << ") must be finite and within " << kMaxCoordinate
+           << " m of the origin";
+        throw std::invalid_argument(os.str());
+    }
     if (!placed_) {
         Place(x, y);
         return 0;

@@ -16,7 +16,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
+#include <stdexcept>
 
+#include "undergrowth/core/limits.hpp"
 #include "undergrowth/memory/grid_map.hpp"
 
 namespace undergrowth::memory {
@@ -25,6 +28,29 @@ namespace {
 
 std::uint16_t Saturate(int v) { return static_cast<std::uint16_t>(std::min(v, 65535)); }
 
+// Throws, before anything is written, if the frame cannot be inserted as a whole.
+void CheckFrame(const MapFrame& f) {
+    if (!InWorld(f.sensor.x, f.sensor.y, f.sensor.z)) {
+        std::ostringstream os;
+        os << "insert: sensor (" << f.sensor.x << ", " << f.sensor.y << ", " << f.sensor.z
+           << ") must be finite and within " << kMaxCoordinate << " m of the origin";
+        throw std::invalid_argument(os.str());
+    }
+    if (!std::isfinite(f.stamp)) throw std::invalid_argument("insert: stamp must be finite");
+    for (std::size_t i = 0; i < f.n; ++i) {
+        if (f.label[i] > static_cast<std::uint8_t>(PointClass::kSky) ||
+            f.obstacle[i] > static_cast<std::uint8_t>(Obstacle::kStep)) {
+            std::ostringstream os;
+            os << "insert: point " << i << " has label " << int{f.label[i]} << " and obstacle "
+               << int{f.obstacle[i]} << "; PointClass is 0..5, Obstacle 0..7";
+            throw std::invalid_argument(os.str());
+        }
+    }
+}
+
+// A world point the map can use: finite and within kMaxCoordinate (z too).
+bool Usable(const float* p) { return InWorld(p[0], p[1], p[2]); }
+
 }  // namespace
 
 void GridMap::Accumulate(const MapFrame& f) {
@@ -32,7 +58,7 @@ void GridMap::Accumulate(const MapFrame& f) {
     for (std::size_t i = 0; i < f.n; ++i) {
         const float* p = f.xyz + 3 * i;
         Index idx;
-        if (!std::isfinite(p[0]) || !IndexOf(p[0], p[1], &idx)) continue;
+        if (!Usable(p) || !IndexOf(p[0], p[1], &idx)) continue;
         const auto label = static_cast<PointClass>(f.label[i]);
         const auto obstacle = static_cast<Obstacle>(f.obstacle[i]);
         if (label == PointClass::kUnknown) continue;
@@ -55,7 +81,7 @@ void GridMap::Accumulate(const MapFrame& f) {
             }
             continue;
         }
-        if (obstacle == Obstacle::kNone) continue;
+        if (obstacle == Obstacle::kNone || !std::isfinite(f.height[i])) continue;
         Cell::Part& part = cell.parts[static_cast<int>(SlotOf(obstacle))];
         part.lo = std::min(part.lo, f.height[i]);
         part.hi = std::max(part.hi, f.height[i]);
@@ -167,8 +193,9 @@ void GridMap::GroupWithNeighbours(Index idx, int slot) {
 }
 
 void GridMap::AddHit(std::size_t s, float height) {
-    const int k = static_cast<int>(std::floor(height / vsize_));
-    if (k < 0 || k >= vox_) return;
+    const double v = std::floor(height / vsize_);  // compared before the cast: no overflow
+    if (!(v >= 0.0 && v < vox_)) return;
+    const int k = static_cast<int>(v);
     std::uint16_t& h = hits_[s * vox_ + k];
     if (h == 65535) {  // keep the ratio when a counter saturates
         h /= 2;
@@ -179,6 +206,7 @@ void GridMap::AddHit(std::size_t s, float height) {
 }
 
 void GridMap::Insert(const MapFrame& frame) {
+    CheckFrame(frame);
     if (!placed_) Recentre(frame.sensor.x, frame.sensor.y);
     ++frame_;
     cluster_objects_.clear();
@@ -204,7 +232,7 @@ void GridMap::Insert(const MapFrame& frame) {
     for (std::size_t i = 0; i < frame.n; i += every) {
         const float* p = frame.xyz + 3 * i;
         Index idx;
-        if (!std::isfinite(p[0]) || !IndexOf(p[0], p[1], &idx)) continue;
+        if (!Usable(p) || !IndexOf(p[0], p[1], &idx)) continue;
         const GroundInfo& g = At(idx).ground;
         if (!std::isfinite(g.elevation)) continue;
         const float h = p[2] - g.elevation;

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "undergrowth/core/limits.hpp"
 #include "undergrowth/memory/grid_map.hpp"
 
 namespace undergrowth::memory {
@@ -56,9 +57,11 @@ void GridMap::CountPass(Index idx, float z0, float z1) {
     const float band = static_cast<float>(config_.scan.ground_band);
     const float lo = std::max(std::min(z0, z1) - g.elevation, band);
     const float hi = std::max(z0, z1) - g.elevation;
-    if (hi < lo) return;
-    const int k0 = std::max(0, static_cast<int>(std::floor(lo / vsize_)));
-    const int k1 = std::min(vox_ - 1, static_cast<int>(std::floor(hi / vsize_)));
+    if (!(hi >= lo)) return;
+    // Clamped in double before the casts, so far-off heights cannot overflow an int.
+    const double top = vox_ - 1;
+    const int k0 = static_cast<int>(std::min(top + 1.0, std::max(0.0, std::floor(lo / vsize_))));
+    const int k1 = static_cast<int>(std::min(top, std::max(-1.0, std::floor(hi / vsize_))));
     const std::size_t s = Storage(idx);
     for (int k = k0; k <= k1; ++k) {
         std::uint16_t& p = passes_[s * vox_ + k];
@@ -116,7 +119,7 @@ void GridMap::TracePasses(const MapFrame& frame) {
     const auto every = static_cast<std::size_t>(config_.map.trace_every);
     for (std::size_t i = 0; i < frame.n; i += every) {  // the same beams as the hits
         const float* p = frame.xyz + 3 * i;
-        if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) continue;
+        if (!InWorld(p[0], p[1], p[2])) continue;
         if (static_cast<PointClass>(frame.label[i]) == PointClass::kUnknown) continue;
         TraceBeam(frame.sensor, {p[0], p[1], p[2]});
     }

@@ -4,7 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <set>
+#include <sstream>
 #include <stdexcept>
+
+#include "undergrowth/core/limits.hpp"
 
 namespace undergrowth {
 namespace {
@@ -38,12 +41,8 @@ void Pipeline::SetRegions(std::vector<sensors::SectorRegion> regions) {
             throw std::invalid_argument("regions: names must be unique and not empty ('" + r.name +
                                         "')");
         }
-        if (r.Sectors() < 1 ||
-            (r.kind == sensors::SectorKind::kPolar &&
-             !(r.range > 0.0 && r.fov > 0.0 && r.sector_width > 0.0)) ||
-            (r.kind == sensors::SectorKind::kCartesian && !(r.x1 > r.x0 && r.y1 > r.y0))) {
-            throw std::invalid_argument("regions: '" + r.name + "' has an empty extent");
-        }
+        const std::string error = sensors::CheckRegion(r);
+        if (!error.empty()) throw std::invalid_argument(error);
     }
     regions_ = std::move(regions);
     sensors_.assign(2 * regions_.size(), sensors::SectorMap{});
@@ -72,18 +71,24 @@ void Pipeline::Process(const PointsView& points, const double* world_T_vehicle,
     const double nan = std::numeric_limits<double>::quiet_NaN();
     for (std::size_t i = 0; i < n; ++i) {
         const Vec3 p{points.At(i, 0), points.At(i, 1), points.At(i, 2)};
-        const Vec3 q = std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)
-                           ? aligned_T_sensor.Apply(p)
-                           : Vec3{nan, nan, nan};
+        // NaN, inf and coordinates beyond kMaxCoordinate become NaN: UNKNOWN, never stored.
+        const Vec3 q = InWorld(p.x, p.y, p.z) ? aligned_T_sensor.Apply(p) : Vec3{nan, nan, nan};
         aligned_[3 * i] = q.x, aligned_[3 * i + 1] = q.y, aligned_[3 * i + 2] = q.z;
     }
     const Vec3 sensor{aligned_T_sensor.t[0], aligned_T_sensor.t[1], aligned_T_sensor.t[2]};
+    const Pose heading = Pose::FromXyzRpy(pose.t[0], pose.t[1], pose.t[2], 0, 0, pose.Yaw());
+    const Vec3 sensor_world = heading.Apply(sensor);
+    if (!InWorld(sensor_world.x, sensor_world.y, sensor_world.z)) {  // before any state changes
+        std::ostringstream os;
+        os << "sensor_pose: the sensor's world position (pose + mount) is beyond " << kMaxCoordinate
+           << " m";
+        throw std::invalid_argument(os.str());
+    }
     const auto t1 = Clock::now();
     // 2. The scan analysis (Sec. V), column by column.
     analyzer_.AnalyzeCloud(PointsView::Of(aligned_.data(), n), sensor, columns, out);
     const auto t2 = Clock::now();
     // 3. The short-term memory (Sec. VI): world points = position + heading * aligned points.
-    const Pose heading = Pose::FromXyzRpy(pose.t[0], pose.t[1], pose.t[2], 0, 0, pose.Yaw());
     world_.resize(3 * n);
     for (std::size_t i = 0; i < n; ++i) {
         const Vec3 w = heading.Apply({aligned_[3 * i], aligned_[3 * i + 1], aligned_[3 * i + 2]});
@@ -101,7 +106,7 @@ void Pipeline::Process(const PointsView& points, const double* world_T_vehicle,
     frame.height = out->ground_distance.data();
     frame.slope = out->local_slope.data();
     frame.roughness = out->local_roughness.data();
-    frame.sensor = heading.Apply(sensor);
+    frame.sensor = sensor_world;
     frame.stamp = stamp;
     map_.Insert(frame);
     const auto t3 = Clock::now();

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "undergrowth/core/fast_math.hpp"
+#include "undergrowth/core/limits.hpp"
 #include "undergrowth/scan/clustering.hpp"
 #include "undergrowth/scan/surface.hpp"
 #include "undergrowth/scan/terrain.hpp"
@@ -26,6 +27,12 @@ void RequireFinite(const Vec3& v, const char* name) {
     if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
         std::ostringstream os;
         os << name << ": must be finite, got (" << v.x << ", " << v.y << ", " << v.z << ")";
+        throw std::invalid_argument(os.str());
+    }
+    if (!InWorld(v.x, v.y, v.z)) {
+        std::ostringstream os;
+        os << name << ": (" << v.x << ", " << v.y << ", " << v.z << ") is beyond " << kMaxCoordinate
+           << " m from the origin";
         throw std::invalid_argument(os.str());
     }
 }
@@ -99,7 +106,7 @@ void ScanAnalyzer::Gather(const PointsView& points, const Vec3& sensor, const Co
         const double x = points.At(i, 0);
         const double y = points.At(i, 1);
         const double z = points.At(i, 2);
-        if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) continue;
+        if (!InWorld(x, y, z)) continue;  // NaN, inf, or too far for float32: UNKNOWN
         const double dx = x - sensor.x;
         const double dy = y - sensor.y;
         const double dz = z - sensor.z;

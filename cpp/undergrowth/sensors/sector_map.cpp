@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 namespace undergrowth::sensors {
 namespace {
@@ -80,8 +81,38 @@ void Offer(SectorMap* m, int k, float distance, const memory::FieldSummary& f) {
 }  // namespace
 
 int SectorRegion::Sectors() const {
-    if (kind == SectorKind::kCartesian) return nx * ny;
-    return std::max(1, static_cast<int>(std::lround(fov / sector_width)));
+    // In double and clamped, so even a region CheckRegion rejects never overflows an int.
+    const double n = kind == SectorKind::kCartesian ? static_cast<double>(nx) * ny
+                                                    : std::round(fov / sector_width);
+    if (!(n >= 1.0)) return 1;
+    return static_cast<int>(std::min(n, static_cast<double>(kMaxSectors)));
+}
+
+std::string CheckRegion(const SectorRegion& r) {
+    const std::string who = "regions: '" + r.name + "' ";
+    for (double v : {r.origin_x, r.origin_y, r.heading, r.fov, r.sector_width, r.range, r.x0, r.x1,
+                     r.y0, r.y1}) {
+        if (!std::isfinite(v)) return who + "has a non-finite value";
+    }
+    double sectors = 0.0;
+    if (r.kind == SectorKind::kPolar) {
+        if (!(r.range > 0.0 && r.fov > 0.0 && r.sector_width > 0.0)) {
+            return who + "has an empty extent (range, fov and sector_width must be > 0)";
+        }
+        if (r.fov > 2.0 * kPi + 1e-9) return who + "has a fov over 360 degrees";
+        sectors = std::round(r.fov / r.sector_width);
+    } else {
+        if (!(r.x1 > r.x0 && r.y1 > r.y0 && r.nx >= 1 && r.ny >= 1)) {
+            return who + "has an empty extent (needs x1 > x0, y1 > y0, nx >= 1, ny >= 1)";
+        }
+        sectors = static_cast<double>(r.nx) * r.ny;
+    }
+    if (sectors > kMaxSectors) {
+        std::ostringstream os;
+        os << who << "has " << sectors << " sectors, at most " << kMaxSectors;
+        return os.str();
+    }
+    return {};
 }
 
 std::vector<SectorRegion> DefaultRegions(const Config& c) {

@@ -34,6 +34,14 @@ struct SectorRegion {
     int Sectors() const;
 };
 
+/// [sectors] most sectors one region may have (a larger one is a typo, not a sensor).
+constexpr int kMaxSectors = 100000;
+
+/// "" if the region is usable, else what is wrong with it, naming it: a non-finite value, an
+/// empty extent (range, fov or sector width <= 0, x1 <= x0, nx < 1, ...), a fov over 360
+/// degrees, or more than kMaxSectors sectors.
+std::string CheckRegion(const SectorRegion& region);
+
 /// The default regions of RAVON: a front polar map, front lanes, both sides and the rear.
 std::vector<SectorRegion> DefaultRegions(const Config& config);
 
