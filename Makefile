@@ -12,7 +12,8 @@ DEMO_OUT ?= results/demo
 CPP_SOURCES := $(shell find cpp python/bindings bench -name '*.cpp' -o -name '*.hpp' 2>/dev/null)
 PY_SOURCES  := python tests bench docs
 
-.PHONY: all demo test install test-cpp test-python lint format bench clean
+.PHONY: all demo test install test-cpp test-python lint format bench clean \
+        test-sanitize test-fuzz bench-soak
 
 all: test
 
@@ -51,6 +52,27 @@ format: install
 
 bench: install
 	$(PY) bench/bench_scan.py
+
+# The C++ tests (and the fuzz corpus replay) under AddressSanitizer + UBSan, any error fatal.
+ASAN_BUILD := build/asan
+test-sanitize:
+	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	    -DUNDERGROWTH_BUILD_TESTS=ON -DUNDERGROWTH_BUILD_PYTHON=OFF -DUNDERGROWTH_SANITIZE=ON
+	cmake --build $(ASAN_BUILD)
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	    ctest --test-dir $(ASAN_BUILD) --output-on-failure -j2
+
+# libFuzzer (clang) on the scan analysis and the map update, atheris on the loaders; about a
+# minute each (FUZZ_SECONDS). Longer runs: docs/reliability.md.
+FUZZ_SECONDS ?= 60
+FUZZ_BUILD := build/fuzz
+test-fuzz: install
+	$(MAKE) -C fuzz BUILD=$(abspath $(FUZZ_BUILD)) SECONDS=$(FUZZ_SECONDS) PY=$(abspath $(PY)) run
+
+# 10,000 simulated frames: memory, NaN and per-frame time over a long run (prints figures).
+SOAK_FRAMES ?= 10000
+bench-soak: install
+	$(PY) bench/bench_soak.py --frames $(SOAK_FRAMES)
 
 clean:
 	rm -rf build $(VENV) results

@@ -166,7 +166,12 @@ class Config:
         if data is None:
             return cls()
         if not isinstance(data, dict):
-            raise ConfigError(f"configuration: expected a mapping of sections, got {data!r}")
+            raise ConfigError(f"configuration: expected a mapping of sections, got {data!r:.80}")
+        for name, section in data.items():
+            if not isinstance(name, str):
+                raise ConfigError(f"{name!r}: a section name must be text")
+            if isinstance(section, dict) and not all(isinstance(k, str) for k in section):
+                raise ConfigError(f"{name}: every key must be text, got {list(section)!r:.80}")
         return cls(**data)
 
     def to_dict(self) -> dict[str, dict[str, Any]]:
@@ -183,6 +188,8 @@ class Config:
             text = p.read_text(encoding="utf-8")
         except OSError as e:
             raise ConfigError(f"{p}: cannot read configuration file ({e.strerror})") from None
+        except UnicodeDecodeError as e:
+            raise ConfigError(f"{p}: not a YAML text file (not UTF-8 at byte {e.start})") from None
         try:
             data = yaml.safe_load(text)
         except yaml.YAMLError as e:

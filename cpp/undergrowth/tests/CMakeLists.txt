@@ -9,3 +9,4 @@ foreach(name config column fast_math ground scan_analyzer vegetation terrain clu
   target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 30)
 endforeach()
+include(${PROJECT_SOURCE_DIR}/fuzz/replay.cmake)
