@@ -117,9 +117,11 @@ def parse_header(raw: bytes, path: Path) -> tuple[PcdHeader, int]:
     for name, typ in zip(fields, types, strict=True):
         if typ not in "FUI" or len(typ) != 1:
             raise DataError(f"{path}: field {name!r} has unknown TYPE {typ!r} (F, U or I)")
-    (width,) = _ints(keys, "WIDTH", path)
-    (height,) = _ints(keys, "HEIGHT", path) if "HEIGHT" in keys else (1,)
-    (points,) = _ints(keys, "POINTS", path) if "POINTS" in keys else (width * height,)
+    if any(c < 1 for c in counts):
+        raise DataError(f"{path}: COUNT {' '.join(map(str, counts))} has an entry below 1")
+    width = _count(keys, "WIDTH", path, None)
+    height = _count(keys, "HEIGHT", path, 1)
+    points = _count(keys, "POINTS", path, width * height)
     if points != width * height:
         raise DataError(f"{path}: POINTS {points} is not WIDTH x HEIGHT = {width} x {height}")
     data = keys["DATA"][0].lower() if keys["DATA"] else ""
@@ -127,8 +129,23 @@ def parse_header(raw: bytes, path: Path) -> tuple[PcdHeader, int]:
         raise DataError(f"{path}: DATA {data!r} is not one of {', '.join(_DATA)}")
     header = PcdHeader(fields, sizes, types, counts, width, height, points, data)
     if "VIEWPOINT" in keys and len(keys["VIEWPOINT"]) == 7:
-        header.viewpoint = tuple(float(v) for v in keys["VIEWPOINT"])
+        try:
+            header.viewpoint = tuple(float(v) for v in keys["VIEWPOINT"])
+        except ValueError:
+            raise DataError(
+                f"{path}: VIEWPOINT {' '.join(keys['VIEWPOINT'])} is not 7 numbers"
+            ) from None
     return header, offset
+
+
+def _count(keys: dict[str, list[str]], key: str, path: Path, default: int | None) -> int:
+    """A header line holding one integer >= 0 (WIDTH, HEIGHT, POINTS)."""
+    if key not in keys and default is not None:
+        return default
+    values = _ints(keys, key, path)
+    if len(values) != 1 or values[0] < 0:
+        raise DataError(f"{path}: {key} {' '.join(keys[key])} is not one integer >= 0")
+    return values[0]
 
 
 def _ascii(body: bytes, header: PcdHeader, dtype: np.dtype, path: Path) -> np.ndarray:
@@ -173,6 +190,8 @@ def _compressed(body: bytes, header: PcdHeader, dtype: np.dtype, path: Path) -> 
             f"{path}: compressed data expands to {usize} bytes, but POINTS {header.points} x "
             f"{dtype.itemsize} bytes are declared"
         )
+    if usize > 1024 + 256 * int(csize):  # LZF expands at most ~132-fold
+        raise DataError(f"{path}: {csize} compressed bytes cannot expand to {usize}")
     if len(body) < 8 + csize:
         raise DataError(f"{path}: {len(body) - 8} bytes of compressed data, {csize} declared")
     try:

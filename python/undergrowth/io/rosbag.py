@@ -133,7 +133,12 @@ class RosbagLoader:
         self.pose_topic, self.pan_topic = pose_topic, pan_topic
         self.tf, self.pan = TfTree(), ([], [])
         self.odom_stamps, self.odom_poses, self.odom_child = [], [], ""
-        self.times = self._scan()
+        try:
+            self.times = self._scan()
+        except DataError:
+            raise
+        except Exception as e:  # rosbags' reader and deserialiser raise their own errors
+            raise DataError(f"{self.path}: corrupt bag ({type(e).__name__}: {e})") from None
         if not self.times:
             raise DataError(f"{self.path}: topic {self.topic} has no messages")
         self.pose_source = "none" if pose_topic == "none" else "dataset"
@@ -179,8 +184,13 @@ class RosbagLoader:
 
     def __getitem__(self, i: int) -> Frame:
         j = check_index(i, len(self.times), self.path)
-        msg = self._message(j)
         what = f"{self.path}:{self.topic}[{j}]"
+        try:
+            msg = self._message(j)
+        except DataError:
+            raise
+        except Exception as e:  # a message the bag's index points to but cannot be decoded
+            raise DataError(f"{what}: corrupt message ({type(e).__name__}: {e})") from None
         if self.msgtype == CLOUD:
             frame = pointcloud2_to_frame(msg, what, self.keep_invalid)
         else:
