@@ -170,6 +170,10 @@ def run(
     options = dict(dataloader=dataloader, config=config, preset=preset, frames=frames,
                    rerun=rerun_out, mcap=mcap_out, odometry=odometry,
                    snapshot_every=snapshot_every)  # fmt: skip
+    if workers < 1:
+        _fail(f"--workers: must be 1 or more, got {workers}")
+    if snapshot_every < 0:
+        _fail(f"--snapshot-every: must be 0 (none) or more, got {snapshot_every}")
     try:
         if len(paths) > 1 or ray:
             with console.status(f"running {len(paths)} recording(s)"):

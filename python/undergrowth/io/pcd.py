@@ -162,7 +162,7 @@ def _ascii(body: bytes, header: PcdHeader, dtype: np.dtype, path: Path) -> np.nd
     for name, count in zip(dtype.names, header.counts, strict=True):
         try:
             values = table[:, col : col + count].astype(dtype[name].base)
-        except ValueError as e:
+        except (ValueError, OverflowError) as e:
             raise DataError(
                 f"{path}: field {name!r} holds a value that is no number ({e})"
             ) from None

@@ -79,6 +79,8 @@ def _skip_binary(body: memoryview, pos: int, el: _Element, order: str, path: Pat
     if not el.lists:
         return pos + el.count * sum(np.dtype(code).itemsize for _, code, _ in el.props)
     for _ in range(el.count):  # each list has its own length: item by item
+        if pos > len(body):
+            raise DataError(f"{path}: element {el.name!r} is cut off")
         for _, code, count_code in el.props:
             if count_code is None:
                 pos += np.dtype(code).itemsize
@@ -87,11 +89,18 @@ def _skip_binary(body: memoryview, pos: int, el: _Element, order: str, path: Pat
             if pos + size > len(body):
                 raise DataError(f"{path}: element {el.name!r} is cut off")
             n = int(np.frombuffer(body, dtype=order + count_code, count=1, offset=pos)[0])
+            if n < 0:
+                raise DataError(f"{path}: element {el.name!r} has a list of length {n}")
             pos += size + n * np.dtype(code).itemsize
     return pos
 
 
-def _vertex_dtype(el: _Element, order: str) -> np.dtype:
+def _vertex_dtype(el: _Element, order: str, path: Path) -> np.dtype:
+    names = [name for name, _, _ in el.props]
+    if not names:
+        raise DataError(f"{path}: the vertex element has no properties")
+    if len(set(names)) != len(names):
+        raise DataError(f"{path}: vertex properties repeat a name: {' '.join(names)}")
     return np.dtype([(name, (order or "<") + code) for name, code, _ in el.props])
 
 
@@ -108,7 +117,7 @@ def read_ply(path: str | os.PathLike[str]) -> np.ndarray:
     if vertex.lists:
         raise DataError(f"{p}: list property {vertex.lists[0]!r} in the vertex element")
     order = _FORMATS[fmt]
-    dtype = _vertex_dtype(vertex, order)
+    dtype = _vertex_dtype(vertex, order, p)
     body = memoryview(raw)[offset:]
     if fmt == "ascii":
         return _ascii_vertices(body, elements[:k], vertex, dtype, p)
@@ -142,7 +151,7 @@ def _ascii_vertices(
     for j, (name, *_) in enumerate(vertex.props):
         try:
             out[name] = table[:, j].astype(dtype[name])
-        except ValueError as e:
+        except (ValueError, OverflowError) as e:
             raise DataError(
                 f"{path}: property {name!r} holds a value that is no number ({e})"
             ) from None
