@@ -39,8 +39,9 @@ def along(waypoints: np.ndarray, distance: float) -> tuple[float, float, float]:
     seg = np.diff(w, axis=0)
     lengths = np.linalg.norm(seg, axis=1)
     d = float(np.clip(distance, 0.0, lengths.sum()))
-    for (x, y), (dx, dy), length in zip(w[:-1], seg, lengths, strict=True):
-        if d <= length or length == lengths[-1]:
+    last = len(lengths) - 1
+    for k, ((x, y), (dx, dy), length) in enumerate(zip(w[:-1], seg, lengths, strict=True)):
+        if d <= length or k == last:  # not `length == lengths[-1]`: equal segments exist
             f = d / length if length > 0 else 0.0
             return x + f * dx, y + f * dy, float(np.degrees(np.arctan2(dy, dx)))
         d -= length

@@ -184,6 +184,31 @@ void GridMap::Join(std::int32_t a, std::int32_t b) {
     parent_[static_cast<std::size_t>(std::max(ra, rb))] = std::min(ra, rb);
 }
 
+// Renumbers the objects still referenced by a field 0, 1, ... (one id per merged group) and
+// drops the rest. Every frame allocates new ids and scrolling forgets old fields, so without
+// this the union-find arrays would grow without bound and the int32 ids overflow on a long
+// run. Ids are arbitrary; which parts belong together is unchanged.
+void GridMap::CompactObjects() {
+    std::vector<std::int32_t> remap(parent_.size(), -1);
+    std::vector<std::int32_t> parent;
+    std::vector<std::int64_t> element;
+    for (Field& f : fields_) {
+        for (ObjectPart& p : f.parts) {
+            if (p.Empty()) continue;
+            const std::int32_t root = Find(p.object);
+            std::int32_t& id = remap[static_cast<std::size_t>(root)];
+            if (id < 0) {
+                id = static_cast<std::int32_t>(parent.size());
+                parent.push_back(id);
+                element.push_back(object_element_[static_cast<std::size_t>(root)]);
+            }
+            p.object = id;
+        }
+    }
+    parent_.swap(parent);
+    object_element_.swap(element);
+}
+
 std::size_t GridMap::Bytes() const {
     return fields_.size() * sizeof(Field) +
            (hits_.size() + passes_.size()) * sizeof(std::uint16_t) + element_hits_.size() +

@@ -158,6 +158,8 @@ public:
     std::int32_t Root(std::int32_t object) const;
     /// Memory held by the map [bytes].
     std::size_t Bytes() const;
+    /// Object ids allocated (live and merged-away); bounded by compaction on long runs.
+    std::size_t ObjectIds() const { return parent_.size(); }
 
 private:
     using Cell = FrameCell;
@@ -183,6 +185,7 @@ private:
     std::int32_t NewObject(std::int64_t element);
     void Join(std::int32_t a, std::int32_t b);
     std::int32_t Find(std::int32_t a) const;
+    void CompactObjects();
     void AddHit(std::size_t s, float height);
     void TracePasses(const MapFrame& frame);
     void TraceBeam(const Vec3& from, const Vec3& to);

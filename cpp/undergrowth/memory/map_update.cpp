@@ -226,6 +226,11 @@ void GridMap::Insert(const MapFrame& frame) {
     }
     for (std::size_t s : touched_) cells_[s] = Cell{};
     touched_.clear();
+    // Live objects are at most kSlots per field; compact when the ids run well past that.
+    if (parent_.size() > 2 * kSlots * fields_.size() + 4096) {
+        CompactObjects();
+        cluster_objects_.clear();  // its ids are stale now, and only valid within this frame
+    }
     // Voxel statistics: returns above the ground end in a voxel, beams before them pass.
     const float band = static_cast<float>(config_.scan.ground_band);
     const auto every = static_cast<std::size_t>(config_.map.trace_every);

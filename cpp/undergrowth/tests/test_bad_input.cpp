@@ -327,3 +327,37 @@ TEST(BadInput, ConfigThatWouldExhaustMemoryIsRejected) {
 
 }  // namespace
 }  // namespace undergrowth
+
+namespace undergrowth {
+namespace {
+
+// ---- long runs -----------------------------------------------------------------------------
+
+TEST(LongRun, ObjectIdsStayBoundedAndGroupsSurviveCompaction) {
+    Config c;
+    c.map.size = 20.0;  // 100 x 100 fields: compaction after ~84,000 ids
+    memory::GridMap m{c};
+    m.Recentre(0.0, 0.0);
+    std::size_t most = 0;
+    for (int frame = 0; frame < 400; ++frame) {
+        testing::FrameBuilder f;
+        f.stamp = frame;
+        // 400 lone obstacle returns in distinct fields: 400 fresh object ids a frame ...
+        for (int i = 0; i < 400; ++i) {
+            f.Ground(-9.9 + 0.2 * (i % 20), -9.9 + 0.2 * (i / 20));
+            f.Object(-9.9 + 0.2 * (i % 20), -9.9 + 0.2 * (i / 20), 0.5, Obstacle::kTactile, -1);
+        }
+        // ... and one cluster over two fields of one element, seen again every frame.
+        f.Object(4.1, 4.1, 0.5, Obstacle::kTactile, 7).Object(4.3, 4.1, 0.5, Obstacle::kTactile, 7);
+        f.Object(6.1, 6.1, 0.5, Obstacle::kTactile, -1);
+        m.Insert(f.Frame());
+        most = std::max(most, m.ObjectIds());
+    }
+    EXPECT_LE(most, 2U * memory::kSlots * 100U * 100U + 4096U + 1000U);
+    EXPECT_EQ(testing::SummaryAt(m, 4.1, 4.1).object, testing::SummaryAt(m, 4.3, 4.1).object);
+    EXPECT_NE(testing::SummaryAt(m, 4.1, 4.1).object, testing::SummaryAt(m, 6.1, 6.1).object);
+    EXPECT_GE(testing::SummaryAt(m, 4.1, 4.1).object, 0);
+}
+
+}  // namespace
+}  // namespace undergrowth
