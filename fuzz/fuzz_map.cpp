@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "fuzz_input.hpp"
@@ -68,11 +69,15 @@ void Process(Input& in, bool raw, ug::Pipeline* pipe) {
     Require(out.size() == n);
 }
 
-void ReadAll(const ug::memory::GridMap& map, const ug::Pipeline& pipe) {
+// Reads one layer (`which` < the number of layers) or all of them, the occupancy grid and the
+// sector maps; no layer may hold an infinity, no sector a NaN distance.
+void ReadAll(const ug::memory::GridMap& map, const ug::Pipeline& pipe, std::size_t which) {
     const auto cells = static_cast<std::size_t>(map.Size()) * map.Size();
     std::vector<float> layer(cells);
-    for (const std::string& name : ug::memory::LayerNames()) {
-        ug::memory::Layer(map, name, layer.data());
+    const auto& names = ug::memory::LayerNames();
+    for (std::size_t k = 0; k < names.size(); ++k) {
+        if (which < names.size() && k != which) continue;
+        ug::memory::Layer(map, names[k], layer.data());
         for (float v : layer) Require(!std::isinf(v));
     }
     std::vector<std::int8_t> occ(cells);
@@ -89,7 +94,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const auto flags = in.Take<std::uint8_t>();
     const bool raw = (flags & 1) != 0;
     ug::Config config;
-    config.map.size = 20.0;  // small map: the fuzzer scrolls and wraps it often
+    config.map.size = 10.0;  // small map (50 x 50 fields): the fuzzer scrolls and wraps it often
     config.map.trace_every = 1 + (flags >> 4);
     ug::memory::GridMap map(config);
     ug::Pipeline pipe(config);
@@ -108,15 +113,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                 case 3:
                     map.Clear();
                     break;
-                default:
-                    ReadAll(map, pipe);
-                    ReadAll(pipe.Map(), pipe);
+                default: {
+                    const std::size_t which = in.Take<std::uint8_t>();
+                    ReadAll(map, pipe, which);
+                    ReadAll(pipe.Map(), pipe, which);
+                }
             }
         } catch (const std::invalid_argument&) {
             // bad input, named: fine
         }
     }
-    ReadAll(map, pipe);
-    ReadAll(pipe.Map(), pipe);
+    ReadAll(map, pipe, SIZE_MAX);
+    ReadAll(pipe.Map(), pipe, SIZE_MAX);
     return 0;
 }
