@@ -1,7 +1,7 @@
 """Soak benchmark: a long simulated drive (default 10,000 frames) through one Pipeline.
 
 The robot laps a 30 m x 30 m rectangle in the ``forest_edge`` scenario at 2 m/s with the
-simulated Velodyne VLP-16 (10 Hz, ~15,000 points a frame: a cheap sensor), so the map scrolls
+simulated Velodyne VLP-16 (10 Hz, about 18,000 points a frame: a cheap sensor), so the map scrolls
 in every direction, again and again. It measures what must not drift over a long run:
 
 - memory: the process's resident set (RSS) after warm-up against the end, and the map's bytes;
