@@ -238,3 +238,27 @@ def test_cli_bad_arguments_exit_2_with_a_message(tmp_path, args, message):
     r = runner.invoke(app, [*argv, "-o", str(tmp_path / "o")] if args[0] == "run" else argv)
     assert r.exit_code == 2, r.output
     assert message in r.output.replace("\n", " ") or pytest.fail(r.output)
+
+
+@pytest.mark.parametrize(
+    "poses, times, message",
+    [
+        ("1 0 0 0 0 1 0 0 0 0 1 0\n", None, "1 lines of 12 numbers; frame 1 needs"),
+        ("1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 nan 0 1 0 0 0 0 1 0\n", None, "line 2 .* not a finite"),
+        ("1 0 0 0 0 1 0 0 0 0 1 0\n2 0 0 0 0 2 0 0 0 0 2 0\n", None, "line 2 .* rigid pose"),
+        ("1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0\n", None, "cannot read poses"),
+        (None, "0.0\nnan\n", "times.txt: line 2 is not a finite time"),
+        (None, "0.0\nabc\n", "cannot read times"),
+    ],
+    ids=["short", "nan", "scale", "ragged", "time-nan", "time-text"],
+)
+def test_kitti_poses_and_times_that_cannot_be_used(tmp_path, poses, times, message):
+    (tmp_path / "velodyne").mkdir()
+    for k in range(2):
+        np.c_[PTS, np.zeros(20, np.float32)].tofile(tmp_path / "velodyne" / f"{k:06d}.bin")
+    (tmp_path / "calib.txt").write_text("Tr: 1 0 0 0 0 1 0 0 0 0 1 0\n")
+    good = "1 0 0 0 0 1 0 0 0 0 1 0\n" * 2
+    (tmp_path / "poses.txt").write_text(poses or good)
+    (tmp_path / "times.txt").write_text(times or "0.0\n0.1\n")
+    with pytest.raises(io.DataError, match=message):
+        io.open(tmp_path, dataloader="kitti")[1]

@@ -106,6 +106,16 @@ def read_poses(poses_txt: Path, frames: list[int]) -> np.ndarray:
         )
     poses = np.tile(np.eye(4), (len(frames), 1, 1))
     poses[:, :3] = rows[frames].reshape(-1, 3, 4)
+    r = poses[:, :3, :3]
+    finite = np.isfinite(poses).all(axis=(1, 2))
+    ortho = np.abs(np.einsum("kji,kjl->kil", r, r) - np.eye(3)).max(axis=(1, 2)) < 1e-4
+    bad = np.flatnonzero(~finite | ~ortho | ~(np.linalg.det(r) > 0))
+    if bad.size:
+        line = frames[int(bad[0])] + 1
+        raise DataError(
+            f"{poses_txt}: line {line} (frame {line - 1}) is not a finite rigid pose "
+            f"(rotation not orthonormal, or NaN/inf)"
+        )
     return poses
 
 
@@ -122,4 +132,7 @@ def read_times(times_txt: Path, frames: list[int]) -> np.ndarray:
         raise DataError(f"{times_txt}: cannot read times ({e})") from None
     if times.ndim != 1 or times.shape[0] <= max(frames):
         raise DataError(f"{times_txt}: {times.shape[0]} times, frame {max(frames)} needs more")
+    bad = np.flatnonzero(~np.isfinite(times[frames]))
+    if bad.size:
+        raise DataError(f"{times_txt}: line {frames[int(bad[0])] + 1} is not a finite time")
     return times[frames]
