@@ -179,3 +179,53 @@ def test_eval_gives_the_same_scores_whatever_the_order_of_sources():
     specs = [spec("first", "0:2"), spec("second", "2:4")]
     serial = scores(ugeval.evaluate(specs))
     assert scores(ugeval.evaluate(specs[::-1], workers=2)) == serial
+
+
+def test_one_analyzer_shared_by_threads_takes_turns_and_stays_correct():
+    """Sharing one object is not the way to go parallel, but it must not corrupt results."""
+    shared = ug.ScanAnalyzer()
+    frames = [_frame(k) + SENSOR for k in range(8)]
+
+    def digest(k: int) -> str:
+        r = shared.analyze_cloud(frames[k], SENSOR)
+        return _digest(r.label, r.obstacle, r.rating, r.cluster, r.ground_distance, r.ground)
+
+    expected = [digest(k) for k in range(8)]
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        assert list(pool.map(digest, list(range(8)) * 3)) == expected * 3
+
+
+def test_reading_the_map_while_another_thread_processes_is_safe():
+    pipe = ug.Pipeline()
+    stop = threading.Event()
+
+    def read():
+        while not stop.is_set():
+            for name in ug.memory.LAYER_NAMES:
+                assert pipe.map.layers[name].shape == pipe.map.shape
+            pipe.sensors  # noqa: B018
+
+    reader = threading.Thread(target=read)
+    reader.start()
+    try:
+        for k in range(6):
+            pipe.process(_frame(k), _pose(k), stamp=0.1 * k)
+    finally:
+        stop.set()
+        reader.join()
+    assert drive_digest(6) == _digest_of(pipe, 6)
+
+
+def _digest_of(pipe: ug.Pipeline, frames: int) -> str:
+    """drive_digest's value for a pipeline that has already processed the frames."""
+    fresh = ug.Pipeline()
+    parts = []
+    for k in range(frames):
+        out = fresh.process(_frame(k), _pose(k), stamp=0.1 * k)
+        parts += [out.label, out.obstacle, out.rating, out.cluster, out.ground_distance]
+    for name in ug.memory.LAYER_NAMES:
+        assert np.array_equal(pipe.map.layers[name].view(np.uint32),
+                              fresh.map.layers[name].view(np.uint32)), name  # fmt: skip
+    parts += [fresh.map.layers[name] for name in ug.memory.LAYER_NAMES]
+    parts += [s.distance for s in fresh.sensors.values()]
+    return _digest(*parts)

@@ -6,6 +6,7 @@ Layers are world-aligned 2D float arrays: row = y, column = x, cell [0, 0] at ``
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Iterator, Mapping
 from typing import Any
 
@@ -25,13 +26,15 @@ LAYER_NAMES = tuple(_core.CoreGridMap.layer_names())
 class _Layers(Mapping):
     """name -> (size, size) float32 array, computed when read."""
 
-    def __init__(self, core: Any) -> None:
+    def __init__(self, core: Any, lock: Any) -> None:
         self._core = core
+        self._lock = lock
 
     def __getitem__(self, name: str) -> np.ndarray:
         if name not in LAYER_NAMES:
             raise KeyError(f"no layer '{name}'; layers: {', '.join(LAYER_NAMES)}")
-        return self._core.layer(name)
+        with self._lock:
+            return self._core.layer(name)
 
     def __iter__(self) -> Iterator[str]:
         return iter(LAYER_NAMES)
@@ -43,13 +46,18 @@ class _Layers(Mapping):
 class GridMap:
     """A view of the C++ grid map (owned by a Pipeline, or standalone from a Config)."""
 
-    def __init__(self, config: Config | None = None, *, _core_map: Any = None) -> None:
+    def __init__(
+        self, config: Config | None = None, *, _core_map: Any = None, _lock: Any = None
+    ) -> None:
         if _core_map is None:
             _core_map = _core.CoreGridMap((config if config is not None else Config()).to_core())
         self._core = _core_map
+        # shared with the owning Pipeline, whose process() changes the map without the GIL
+        self._lock = _lock if _lock is not None else threading.RLock()
 
     def _info(self) -> dict[str, Any]:
-        return self._core.info()
+        with self._lock:
+            return self._core.info()
 
     @property
     def origin(self) -> np.ndarray:
@@ -74,28 +82,32 @@ class GridMap:
     @property
     def layers(self) -> Mapping[str, np.ndarray]:
         """name -> world-aligned (rows = y, columns = x) float32 array, NaN where unknown."""
-        return _Layers(self._core)
+        return _Layers(self._core, self._lock)
 
     def index_of(self, x: float, y: float) -> tuple[int, int] | None:
         """(row, col) of the field holding world (x, y), None outside the map."""
-        q = self._core.query(float(x), float(y))
+        q = self.query(x, y)
         return None if q is None else (q["row"], q["col"])
 
     def query(self, x: float, y: float) -> dict[str, Any] | None:
         """Everything the map holds about the field at world (x, y) [m]; None outside it."""
-        return self._core.query(float(x), float(y))
+        with self._lock:
+            return self._core.query(float(x), float(y))
 
     def occupancy(self) -> np.ndarray:
         """int8 (rows = y, columns = x) in the ROS nav_msgs/OccupancyGrid convention: -1 unknown,
         0 free, 100 critical, else round(99 * rating)."""
-        return self._core.occupancy()
+        with self._lock:
+            return self._core.occupancy()
 
     def recentre(self, x: float, y: float) -> int:
         """Keeps world (x, y) in the centre area; returns the elements scrolled."""
-        return int(self._core.recentre(float(x), float(y)))
+        with self._lock:
+            return int(self._core.recentre(float(x), float(y)))
 
     def clear(self) -> None:
-        self._core.clear()
+        with self._lock:
+            self._core.clear()
 
     def insert(
         self,
@@ -131,7 +143,7 @@ class GridMap:
                 raise ValueError(f"{name}: values must be in 0..{top}, got {a.min()}..{a.max()}")
             return arr(a, np.uint8, 0, name)
 
-        self._core.insert(
+        args = (
             pts,
             enum(label, int(PointClass.SKY), "label"),
             enum(obstacle, int(Obstacle.STEP), "obstacle"),
@@ -142,6 +154,8 @@ class GridMap:
             as_vector3(sensor, "sensor").tolist(),
             float(stamp),
         )
+        with self._lock:
+            self._core.insert(*args)
 
     def extent(self) -> tuple[float, float, float, float]:
         """(x_min, x_max, y_min, y_max) [m] of the map, for plotting."""

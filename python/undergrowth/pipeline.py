@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import threading
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -99,7 +100,10 @@ class Pipeline:
     def __init__(self, config: Config | None = None) -> None:
         self.config = (config if config is not None else Config()).copy()
         self._core = _core.CorePipeline(self.config.to_core())
-        self.map = GridMap(_core_map=self._core.map)
+        # process() releases the GIL: calls from several threads, and map reads during a
+        # frame, take turns on this lock (for parallel work, one Pipeline per thread)
+        self._lock = threading.RLock()
+        self.map = GridMap(_core_map=self._core.map, _lock=self._lock)
         self._frames = 0
 
     def process(
@@ -125,8 +129,9 @@ class Pipeline:
         t = 0.1 * self._frames if stamp is None else float(stamp)
         if not np.isfinite(t):
             raise ValueError(f"stamp: must be finite, got {stamp}")
-        d = self._core.process(pts, vehicle_pose, cols, mount, t)
-        self._frames += 1
+        with self._lock:
+            d = self._core.process(pts, vehicle_pose, cols, mount, t)
+            self._frames += 1
         res = ScanResult._from_core(d)
         return FrameResult(
             **{f: getattr(res, f) for f in res.__dataclass_fields__},
@@ -138,7 +143,9 @@ class Pipeline:
     @property
     def sensors(self) -> dict[str, SectorMap]:
         """name -> SectorMap; name + "/critical" over critical obstacles only."""
-        return {d["name"]: _sector(d) for d in self._core.sensors()}
+        with self._lock:
+            maps = self._core.sensors()
+        return {d["name"]: _sector(d) for d in maps}
 
     @property
     def regions(self) -> list[SectorRegion]:
@@ -146,8 +153,10 @@ class Pipeline:
 
     def set_regions(self, regions: list[SectorRegion]) -> None:
         """Replaces the virtual sensors (names must be unique)."""
-        self._core.set_regions([dict(r.__dict__) for r in regions])
+        with self._lock:
+            self._core.set_regions([dict(r.__dict__) for r in regions])
 
     def world_points(self) -> np.ndarray:
         """(N, 3) float32 world coordinates of the last frame's points."""
-        return self._core.world_points()
+        with self._lock:
+            return self._core.world_points()

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import threading
 from dataclasses import dataclass
 from typing import Any
 
@@ -86,12 +87,14 @@ class ScanAnalyzer:
     Points are in the gravity-aligned vehicle frame (DESIGN.md): origin on the ground between
     the front wheels, x forward, z up. NaN/inf points, points beyond ``scan.max_range`` and
     points above the vehicle footprint come back UNKNOWN and do not influence the rest.
-    One analyzer reuses scratch memory between calls; use one per thread.
+    One analyzer reuses scratch memory between calls: calls from several threads on one
+    analyzer take turns (a lock); for parallel work use one analyzer per thread.
     """
 
     def __init__(self, config: Config | None = None) -> None:
         self.config = (config if config is not None else Config()).copy()
         self._core = _core.CoreScanAnalyzer(self.config.to_core())
+        self._lock = threading.Lock()  # the C++ call releases the GIL; its scratch is shared
 
     @property
     def azimuth_bins(self) -> int:
@@ -102,7 +105,9 @@ class ScanAnalyzer:
         """One vertical scan. points: (N, 3); sensor: (3,) scanner origin, same frame."""
         pts = as_points(points)
         origin = as_vector3(sensor, "sensor")
-        return ScanResult._from_core(self._core.analyze_scan(pts, origin))
+        with self._lock:
+            d = self._core.analyze_scan(pts, origin)
+        return ScanResult._from_core(d)
 
     def analyze_cloud(self, points: Any, sensor: Any, column: Any = None) -> ScanResult:
         """Many vertical sections at once.
@@ -113,4 +118,6 @@ class ScanAnalyzer:
         pts = as_points(points)
         origin = as_vector3(sensor, "sensor")
         cols = None if column is None else as_columns(column, pts.shape[0])
-        return ScanResult._from_core(self._core.analyze_cloud(pts, origin, cols))
+        with self._lock:
+            d = self._core.analyze_cloud(pts, origin, cols)
+        return ScanResult._from_core(d)
