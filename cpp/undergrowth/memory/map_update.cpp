@@ -81,7 +81,7 @@ void GridMap::Accumulate(const MapFrame& f) {
             }
             continue;
         }
-        if (obstacle == Obstacle::kNone || !std::isfinite(f.height[i])) continue;
+        if (obstacle == Obstacle::kNone || !InWorld(f.height[i])) continue;  // NaN or absurd
         Cell::Part& part = cell.parts[static_cast<int>(SlotOf(obstacle))];
         part.lo = std::min(part.lo, f.height[i]);
         part.hi = std::max(part.hi, f.height[i]);

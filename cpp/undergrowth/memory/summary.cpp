@@ -40,8 +40,11 @@ float RateGround(const GroundInfo& g, const Config& c) {
 
 float GridMap::Vegetation(const Field& f, int slot, std::size_t s, float* permeability) const {
     const ObjectPart& part = f.parts[slot];
-    const int k0 = std::max(0, static_cast<int>(std::floor(std::max(part.bottom, 0.0F) / vsize_)));
-    const int k1 = std::min(vox_ - 1, static_cast<int>(std::floor(part.top / vsize_)));
+    // Clamped in double before the casts: a part's heights come from the caller's data.
+    const double top = vox_ - 1;
+    const int k0 = static_cast<int>(
+        std::min(top + 1.0, std::max(0.0, std::floor(std::max(part.bottom, 0.0F) / vsize_))));
+    const int k1 = static_cast<int>(std::min(top, std::max(-1.0, std::floor(part.top / vsize_))));
     double hits = 0.0;
     double passes = 0.0;
     for (int k = k0; k <= k1; ++k) {
