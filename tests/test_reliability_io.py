@@ -262,3 +262,25 @@ def test_kitti_poses_and_times_that_cannot_be_used(tmp_path, poses, times, messa
     (tmp_path / "times.txt").write_text(times or "0.0\n0.1\n")
     with pytest.raises(io.DataError, match=message):
         io.open(tmp_path, dataloader="kitti")[1]
+
+
+def test_rellis_frames_that_cannot_be_used(tmp_path):
+    seq = tmp_path / "00000"
+    scans = seq / "os1_cloud_node_kitti_bin"
+    labels = seq / "os1_cloud_node_semantickitti_label_id"
+    scans.mkdir(parents=True)
+    labels.mkdir()
+    np.zeros((2048 * 64, 4), np.float32).tofile(scans / "000000.bin")  # no returns at all
+    np.zeros((100, 4), np.float32).tofile(scans / "000001.bin")  # not a range image
+    (scans / "000002.bin").write_bytes(b"\0" * 7)
+    np.zeros(2048 * 64, np.uint32).tofile(labels / "000000.label")
+    (seq / "poses.txt").write_text("1 0 0 0 0 1 0 0 0 0 1 0\n" * 2 + "1 0 0 nan 0 1 0 0 0 0 1 0\n")
+    with pytest.raises(io.DataError, match="line 3 .* not a finite rigid pose"):
+        io.open(seq, dataloader="rellis")
+    (seq / "poses.txt").write_text("1 0 0 0 0 1 0 0 0 0 1 0\n" * 3)
+    loader = io.open(seq, dataloader="rellis")
+    assert len(loader[0]) == 0  # every pixel without a return: an empty frame
+    with pytest.raises(io.DataError, match="100 points, a RELLIS-3D range image has"):
+        loader[1]
+    with pytest.raises(io.DataError, match="7 bytes is not a whole number of points"):
+        loader[2]
