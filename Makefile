@@ -9,8 +9,8 @@ BUILD  := build/dev
 STAMP  := $(VENV)/.installed
 DEMO_OUT ?= results/demo
 
-CPP_SOURCES := $(shell find cpp python/bindings bench -name '*.cpp' -o -name '*.hpp' 2>/dev/null)
-PY_SOURCES  := python tests bench docs
+CPP_SOURCES := $(shell find cpp python/bindings bench fuzz -name '*.cpp' -o -name '*.hpp' 2>/dev/null)
+PY_SOURCES  := python tests bench docs fuzz
 
 .PHONY: all demo test install test-cpp test-python lint format bench clean \
         test-sanitize test-fuzz bench-soak
@@ -65,9 +65,11 @@ test-sanitize:
 # libFuzzer (clang) on the scan analysis and the map update, atheris on the loaders; about a
 # minute each (FUZZ_SECONDS). Longer runs: docs/reliability.md.
 FUZZ_SECONDS ?= 60
+FUZZ_SEED ?= 1
 FUZZ_BUILD := build/fuzz
 test-fuzz: install
-	$(MAKE) -C fuzz BUILD=$(abspath $(FUZZ_BUILD)) SECONDS=$(FUZZ_SECONDS) PY=$(abspath $(PY)) run
+	$(MAKE) -C fuzz BUILD=$(abspath $(FUZZ_BUILD)) SECONDS=$(FUZZ_SECONDS) SEED=$(FUZZ_SEED) \
+	    PY=$(abspath $(PY)) run
 
 # 10,000 simulated frames: memory, NaN and per-frame time over a long run (prints figures).
 SOAK_FRAMES ?= 10000

@@ -7,7 +7,8 @@ SECONDS ?= 60
 PY      ?= python3
 CXX_FUZZ ?= $(shell command -v clang++-14 || command -v clang++)
 HERE    := $(dir $(abspath $(lastword $(MAKEFILE_LIST))))
-OPTS    = -max_total_time=$(SECONDS) -rss_limit_mb=2048 -timeout=10 -print_final_stats=1
+SEED    ?= 1
+OPTS    = -max_total_time=$(SECONDS) -seed=$(SEED) -rss_limit_mb=2048 -timeout=10 -print_final_stats=1
 
 .PHONY: build run run-cpp run-loaders
 
