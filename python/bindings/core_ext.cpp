@@ -482,6 +482,8 @@ NB_MODULE(_core, m) {
         .def("query", &MapQuery, "x"_a, "y"_a)
         .def("recentre", &ug::memory::GridMap::Recentre, "x"_a, "y"_a)
         .def("clear", &ug::memory::GridMap::Clear)
+        .def("mark_critical", &ug::memory::GridMap::MarkCritical, "x"_a, "y"_a, "radius"_a,
+             "stamp"_a = 0.0)
         .def("insert", &MapInsert, "xyz"_a, "label"_a, "obstacle"_a, "cluster"_a, "height"_a,
              "slope"_a, "roughness"_a, "sensor"_a, "stamp"_a);
 

@@ -95,6 +95,12 @@ class GridMap:
     def clear(self) -> None:
         self._core.clear()
 
+    def mark_critical(self, x: float, y: float, radius: float, stamp: float = 0.0) -> int:
+        """Marks the fields within `radius` [m] of world (x, y) [m] as a critical obstacle the
+        sensors missed (a rock the bumper found in the grass): INSURMOUNTABLE from the ground to
+        the vehicle's height. Returns the number of fields marked (0 outside the map)."""
+        return int(self._core.mark_critical(float(x), float(y), float(radius), float(stamp)))
+
     def insert(
         self,
         xyz: Any,

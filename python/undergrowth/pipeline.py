@@ -148,6 +148,14 @@ class Pipeline:
         """Replaces the virtual sensors (names must be unique)."""
         self._core.set_regions([dict(r.__dict__) for r in regions])
 
+    def mark_critical(self, x: float, y: float, radius: float, stamp: float = 0.0) -> int:
+        """Marks a hidden critical obstacle at world (x, y) [m] in the map (see
+        ``GridMap.mark_critical``) and refreshes the virtual sensors at the last pose, so the
+        behaviours see it before the next frame. Returns the number of fields marked."""
+        marked = self.map.mark_critical(x, y, radius, stamp)
+        self._core.set_regions(self._core.regions())
+        return marked
+
     def world_points(self) -> np.ndarray:
         """(N, 3) float32 world coordinates of the last frame's points."""
         return self._core.world_points()

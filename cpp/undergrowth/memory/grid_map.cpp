@@ -182,4 +182,29 @@ std::size_t GridMap::Bytes() const {
            object_element_.capacity() * sizeof(std::int64_t) + cells_.capacity() * 64;
 }
 
+int GridMap::MarkCritical(double x, double y, double radius, double stamp) {
+    if (!std::isfinite(x) || !std::isfinite(y) || !(radius >= 0.0)) return 0;
+    if (!placed_) Recentre(x, y);
+    const int reach = static_cast<int>(std::ceil(radius / res_)) + 1;
+    const int col = static_cast<int>(std::floor((x - ox_) / res_));
+    const int row = static_cast<int>(std::floor((y - oy_) / res_));
+    int marked = 0;
+    for (int r = std::max(0, row - reach); r <= std::min(n_ - 1, row + reach); ++r) {
+        for (int c = std::max(0, col - reach); c <= std::min(n_ - 1, col + reach); ++c) {
+            const Index idx{r, c};
+            const Vec3 centre = CentreOf(idx);
+            if (std::hypot(centre.x - x, centre.y - y) > radius) continue;
+            ObjectPart& part = fields_[Storage(idx)].parts[static_cast<int>(Slot::kSolid)];
+            if (part.Empty()) part.object = NewObject(ElementOf(idx));
+            part.bottom = 0.0F;
+            part.top = std::max(part.top, static_cast<float>(config_.vehicle.height));
+            part.type = Obstacle::kInsurmountable;
+            part.stamp = static_cast<float>(stamp);
+            part.hits = std::max<std::uint16_t>(part.hits, 1);
+            ++marked;
+        }
+    }
+    return marked;
+}
+
 }  // namespace undergrowth::memory

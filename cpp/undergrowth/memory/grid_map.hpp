@@ -140,6 +140,12 @@ public:
 
     // ---- filling (VI-B) and voxel statistics ---------------------------------------------
     void Insert(const MapFrame& frame);
+    /// Marks every field whose centre lies within `radius` [m] of world (x, y) [m] as holding
+    /// a critical obstacle the sensors cannot see (e.g. a rock hidden in grass that the bumper
+    /// found): its solid slot becomes INSURMOUNTABLE, from the ground up to the vehicle's
+    /// height, at time `stamp` [s]. A map not yet placed is placed around (x, y). Returns the
+    /// number of fields marked (0 if the disc lies outside the map or radius < 0).
+    int MarkCritical(double x, double y, double radius, double stamp = 0.0);
 
     // ---- reading ---------------------------------------------------------------------------
     FieldSummary Summary(Index idx) const;

@@ -273,5 +273,20 @@ TEST(GridMapLayers, UnknownIsNanAndOccupancyFollowsRos) {
     EXPECT_THROW(Layer(m, "colour", nullptr), std::invalid_argument);
 }
 
+TEST(GridMap, MarkCriticalMakesADiscOfFieldsInsurmountable) {
+    GridMap m{Config()};
+    m.Recentre(0.0, 0.0);
+    const int marked = m.MarkCritical(3.0, 1.0, 0.3);
+    EXPECT_GE(marked, 4);  // fields of 0.2 m whose centres lie within 0.3 m
+    EXPECT_LE(marked, 9);
+    const FieldSummary hit = SummaryAt(m, 3.0, 1.0);
+    EXPECT_TRUE(hit.known);
+    EXPECT_EQ(hit.type, Obstacle::kInsurmountable);
+    EXPECT_FLOAT_EQ(hit.rating, 1.0F);
+    EXPECT_FALSE(SummaryAt(m, 3.6, 1.0).known);     // outside the disc: untouched
+    EXPECT_EQ(m.MarkCritical(500.0, 0.0, 0.3), 0);  // outside the map
+    EXPECT_EQ(m.MarkCritical(3.0, 1.0, -1.0), 0);
+}
+
 }  // namespace
 }  // namespace undergrowth::memory
