@@ -1,0 +1,462 @@
+"""Behaviour modules in the style of iB2C (the behaviour-based network RAVON runs, paper
+Sec. III and VII), and the fusion nodes that combine them.
+
+Every behaviour B has, per control cycle,
+
+- a stimulation s in [0, 1]: how relevant B finds the situation it sees,
+- an inhibition i in [0, 1]: the strongest activity of the behaviours that inhibit B,
+- an activity a = s (1 - i): how much of B's output the network takes,
+- a target rating r in [0, 1]: how far from its goal B is (0: content),
+- an output: a :class:`Command` (speed [m/s], curvature [1/m], crab [rad]).
+
+Behaviours read only a :class:`Perception`: the virtual sensors (sector maps, paper Sec. VII),
+the bumper, and the path sensor (bearing and distance of the path ahead in the vehicle
+frame). Each can be run alone: ``behaviour.evaluate(perception, inhibition)``.
+
+Fusion (see :func:`weighted_fusion`, :func:`maximum_fusion`, :func:`min_speed_fusion`):
+
+- motion (what to do): the activity-weighted average of the outputs,
+  u = sum(a_k u_k) / sum(a_k), the fusion's activity the largest a_k;
+- safety (how fast at most): every speed-limit behaviour k allows
+  v_k' = v_max - a_k (v_max - v_k); the smallest allowed speed wins.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from undergrowth.control.vehicle import ControlParams
+
+__all__ = [
+    "BackOff",
+    "Behaviour",
+    "Command",
+    "EvadeCritical",
+    "FollowPath",
+    "Perception",
+    "SlowDown",
+    "State",
+    "StopCritical",
+    "TactileCreep",
+    "maximum_fusion",
+    "min_speed_fusion",
+    "obstacle_points",
+    "weighted_fusion",
+]
+
+
+@dataclass(frozen=True)
+class Command:
+    """speed [m/s] along vehicle x (negative: backwards), curvature [1/m] (positive: left),
+    crab [rad] (parallel-steering angle)."""
+
+    speed: float = 0.0
+    curvature: float = 0.0
+    crab: float = 0.0
+
+
+@dataclass
+class Perception:
+    """What behaviours may read. sensors: name -> SectorMap (``ug.Pipeline.sensors`` or a
+    baseline's); bumper: ``sim.contact.BumperReading`` (or any object with ``deflection``,
+    ``rigid``, ``point``); path_bearing [rad] and path_distance [m]: the look-ahead point of
+    the path in the vehicle frame; goal_distance [m]; speed [m/s], curvature [1/m] and crab
+    angle [rad] the vehicle drives now; t [s]."""
+
+    sensors: dict[str, Any]
+    bumper: Any = None
+    path_bearing: float = 0.0
+    path_distance: float = math.inf
+    goal_distance: float = math.inf
+    speed: float = 0.0
+    curvature: float = 0.0
+    t: float = 0.0
+    crab: float = 0.0
+    _points: dict[bool, np.ndarray] = field(default_factory=dict, repr=False)
+
+    def points(self, critical: bool, vehicle: Any) -> np.ndarray:
+        """(K, 3) x, y [m] (vehicle frame) and rating of the obstacles the sector maps hold
+        (critical maps only, or all maps)."""
+        if critical not in self._points:
+            self._points[critical] = obstacle_points(self.sensors, critical, vehicle)
+        return self._points[critical]
+
+
+@dataclass(frozen=True)
+class State:
+    """One behaviour's cycle: stimulation, inhibition, activity, target rating, output."""
+
+    name: str
+    s: float
+    i: float
+    a: float
+    r: float
+    u: Command
+
+
+def obstacle_points(sensors: dict[str, Any], critical: bool, vehicle: Any) -> np.ndarray:
+    """Obstacles of the sector maps as vehicle-frame points with their rating, (K, 3).
+
+    A polar sector gives the point on its bearing line at its footprint distance; a Cartesian
+    cell of the front lanes the point at that distance ahead of the bumper in the lane's
+    middle; a side cell the point that far beside the footprint."""
+    rows = []
+    hw, fx = 0.5 * vehicle.width, vehicle.front_x
+    for name, m in sensors.items():
+        if m.critical != critical:
+            continue
+        d = np.asarray(m.distance, dtype=float)
+        ok = np.isfinite(d)
+        if not ok.any():
+            continue
+        base = name.split("/")[0]
+        if m.kind == "polar":
+            th = np.asarray(m.angles)[ok]
+            r = _range_on_bearing(d[ok], th, hw)
+            xy = np.column_stack([fx + r * np.cos(th), r * np.sin(th)])
+        else:
+            c = np.asarray(m.centers)[ok]
+            if base == "left":
+                xy = np.column_stack([c[:, 0], hw + d[ok]])
+            elif base == "right":
+                xy = np.column_stack([c[:, 0], -hw - d[ok]])
+            elif base == "rear":
+                xy = np.column_stack([vehicle.front_x - vehicle.length - d[ok], c[:, 1]])
+            else:
+                xy = np.column_stack([fx + d[ok], c[:, 1]])
+        rows.append(np.column_stack([xy, np.asarray(m.rating, dtype=float)[ok]]))
+    return np.concatenate(rows) if rows else np.zeros((0, 3))
+
+
+def _range_on_bearing(d: np.ndarray, th: np.ndarray, hw: float) -> np.ndarray:
+    """[m] range r from the bumper's middle along bearing th whose footprint distance is d:
+    r cos(th) while r |sin(th)| <= hw (straight ahead of the bumper), else the root of
+    hypot(r cos, r |sin| - hw) = d."""
+    c, s = np.cos(th), np.abs(np.sin(th))
+    ahead = d / np.maximum(c, 1e-6)
+    beside = s * hw + np.sqrt(np.maximum(d * d - (hw * c) ** 2, 0.0))
+    return np.where(ahead * s <= hw, ahead, beside)
+
+
+def corridor(points: np.ndarray, curvature: Any, half_width: float, front_x: float):
+    """For vehicle-frame points (K, >= 2): (along [m], lateral [m]) relative to the arc the
+    front axle drives at `curvature` (a number, or an array of B curvatures: (B, K) results);
+    along is measured from the bumper. Points with lateral <= half_width lie in the swept
+    corridor."""
+    x, y = points[:, 0], points[:, 1]
+    k = np.atleast_1d(np.asarray(curvature, dtype=float))[:, None]
+    straight = np.abs(k) < 1e-4
+    ks = np.where(straight, 1e-4, k)
+    radius = 1.0 / ks
+    dist = np.hypot(x, y - radius)
+    angle = np.arctan2(x, np.sign(radius) * (radius - y))
+    angle = np.where(angle < -0.5 * np.pi, angle + 2 * np.pi, angle)
+    along = np.where(straight, x, np.abs(radius) * angle) - front_x
+    lateral = np.where(straight, np.abs(y), np.abs(dist - np.abs(radius)))
+    if np.ndim(curvature) == 0:
+        return along[0], lateral[0]
+    return along, lateral
+
+
+def clearance(points: np.ndarray, curvature: Any, half_width: float, front_x: float) -> Any:
+    """[m] free distance ahead of the bumper along the arc (inf if nothing blocks it); an
+    array of curvatures gives an array."""
+    many = np.ndim(curvature) > 0
+    if len(points) == 0:
+        return np.full(np.shape(curvature), np.inf) if many else math.inf
+    along, lateral = corridor(points, np.atleast_1d(curvature), half_width, front_x)
+    block = (lateral <= half_width) & (along > -front_x)
+    free = np.where(block, np.maximum(along, 0.0), np.inf).min(axis=1)
+    return free if many else float(free[0])
+
+
+def crab_clearance(points: np.ndarray, crab: Any, half_width: float, front_x: float) -> Any:
+    """[m] free distance ahead of the bumper when moving straight at crab angle(s) [rad]
+    (parallel steering): the points turned by -crab about the bumper's middle, then the
+    straight corridor."""
+    crabs = np.atleast_1d(np.asarray(crab, dtype=float))
+    out = np.full(len(crabs), np.inf)
+    for k, b in enumerate(crabs):
+        c, s = math.cos(b), math.sin(b)
+        x, y = points[:, 0] - front_x, points[:, 1]
+        turned = np.column_stack([c * x + s * y + front_x, -s * x + c * y])
+        out[k] = clearance(turned, 0.0, half_width, front_x)
+    return out if np.ndim(crab) > 0 else float(out[0])
+
+
+def path_clearance(points: np.ndarray, curvature: float, crab: float, hw: float, fx: float):
+    """Clearance along the motion: an arc at `curvature`, or straight at `crab` if crabbing."""
+    if abs(crab) > 1e-3:
+        return crab_clearance(points, crab, hw, fx)
+    return clearance(points, curvature, hw, fx)
+
+
+class Behaviour:
+    """Base: override ``stimulation``, ``output`` and optionally ``target_rating``."""
+
+    name = "behaviour"
+    limits_speed = False  # True: its output speed is a limit for the safety fusion
+
+    def __init__(self, vehicle: Any, params: ControlParams | None = None) -> None:
+        self.vehicle = vehicle  # ug.Config().vehicle: sizes and speeds
+        self.p = params if params is not None else ControlParams()
+
+    @property
+    def half_width(self) -> float:
+        return 0.5 * self.vehicle.width + self.p.corridor_margin
+
+    def stimulation(self, p: Perception) -> float:
+        raise NotImplementedError
+
+    def output(self, p: Perception) -> Command:
+        raise NotImplementedError
+
+    def target_rating(self, p: Perception) -> float:
+        return self.stimulation(p)
+
+    def evaluate(self, p: Perception, inhibition: float = 0.0) -> State:
+        s = float(np.clip(self.stimulation(p), 0.0, 1.0))
+        i = float(np.clip(inhibition, 0.0, 1.0))
+        a = s * (1.0 - i)
+        u = self.output(p) if a > 0.0 else Command()
+        return State(self.name, s, i, a, float(np.clip(self.target_rating(p), 0.0, 1.0)), u)
+
+
+class FollowPath(Behaviour):
+    """Pure pursuit of the path's look-ahead point at top speed until the goal is reached."""
+
+    name = "follow_path"
+
+    def stimulation(self, p: Perception) -> float:
+        return 0.0 if p.goal_distance <= self.p.goal_tolerance else 1.0
+
+    def output(self, p: Perception) -> Command:
+        b = p.path_bearing
+        k = 2.0 * math.sin(b) / max(p.path_distance, 1e-3)
+        turn = max(0.2, math.cos(b))  # slower while facing away from the path
+        return Command(self.vehicle.max_speed * turn, k)
+
+    def target_rating(self, p: Perception) -> float:
+        return abs(p.path_bearing) / math.pi
+
+
+class SlowDown(Behaviour):
+    """Any obstacle in the corridor ahead within slow_distance: at most slow_speed (paper:
+    obstacles rated < 0.5 are traversable at reduced speed)."""
+
+    name = "slow_down"
+    limits_speed = True
+
+    def _nearest(self, p: Perception) -> float:
+        pts = p.points(False, self.vehicle)
+        return clearance(pts, p.curvature, self.half_width, self.vehicle.front_x)
+
+    def stimulation(self, p: Perception) -> float:
+        d = self._nearest(p)
+        return float(np.clip((self.p.slow_distance - d) / (0.5 * self.p.slow_distance), 0, 1))
+
+    def output(self, p: Perception) -> Command:
+        return Command(self.p.slow_speed, 0.0)
+
+
+class TactileCreep(Behaviour):
+    """A solid or dense obstacle rated >= 0.5 (not critical) close ahead: creep at
+    vehicle.creep_speed so the bumper can test it (paper Sec. III)."""
+
+    name = "tactile_creep"
+    limits_speed = True
+
+    def stimulation(self, p: Perception) -> float:
+        pts = p.points(False, self.vehicle)
+        pts = pts[(pts[:, 2] >= 0.5) & (pts[:, 2] < 1.0)] if len(pts) else pts
+        hw = 0.5 * self.vehicle.width
+        d = path_clearance(pts, p.curvature, p.crab, hw, self.vehicle.front_x)
+        return 1.0 if d <= self.p.creep_distance else 0.0
+
+    def output(self, p: Perception) -> Command:
+        return Command(self.vehicle.creep_speed, 0.0)
+
+
+class StopCritical(Behaviour):
+    """A critical obstacle in the corridor too close to evade (within the braking distance
+    plus stop_margin): stop."""
+
+    name = "stop_critical"
+    limits_speed = True
+
+    def stimulation(self, p: Perception) -> float:
+        pts = p.points(True, self.vehicle)
+        hw = 0.5 * self.vehicle.width + self.p.squeeze_margin
+        d = path_clearance(pts, p.curvature, p.crab, hw, self.vehicle.front_x)
+        brake = max(p.speed, 0.0) ** 2 / (2.0 * self.p.max_decel)
+        return 1.0 if d <= self.p.stop_margin + brake else 0.0
+
+    def output(self, p: Perception) -> Command:
+        return Command(0.0, 0.0)
+
+
+class EvadeCritical(Behaviour):
+    """A critical obstacle in the corridor within evade_distance: steer to the free bearing
+    (by the critical sector maps) closest to the path's, left or right; keeps its side."""
+
+    name = "evade_critical"
+
+    def __init__(self, vehicle: Any, params: ControlParams | None = None) -> None:
+        super().__init__(vehicle, params)
+        self.bearings = np.radians(np.arange(-50.0, 50.1, 2.5))
+        self.crabs = np.radians([-20.0, -12.0, -6.0, 6.0, 12.0, 20.0])  # parallel steering
+        self.side = 0  # +1 left, -1 right, 0 undecided
+        self.avoid_side = 0  # a side that failed (set by BackOff): try the other one first
+
+    def _blocked(self, p: Perception) -> float:
+        pts = p.points(True, self.vehicle)
+        k = 2.0 * math.sin(p.path_bearing) / max(p.path_distance, 1e-3)
+        return min(
+            clearance(pts, k, self.half_width, self.vehicle.front_x),
+            path_clearance(pts, p.curvature, p.crab, self.half_width, self.vehicle.front_x),
+        )
+
+    def stimulation(self, p: Perception) -> float:
+        d = self._blocked(p)
+        lo = self.p.stop_margin
+        return float(np.clip((self.p.evade_distance - d) / (self.p.evade_distance - lo), 0, 1))
+
+    def best_bearing(self, p: Perception) -> tuple[float, float, bool]:
+        """(curvature [1/m], crab [rad], squeezing) to steer for: the candidate (an arc to a
+        bearing, or a parallel-steering sideways move) free for evade_free if any is, nearest
+        the path's bearing, preferring the side already chosen and arcs over crabbing.
+        Squeezing: only the narrow squeeze margin is free."""
+        pts = p.points(True, self.vehicle)
+        look, need, fx = self.p.lookahead, self.p.evade_free, self.vehicle.front_x
+        nb = len(self.bearings)
+        curv = np.concatenate([2.0 * np.sin(self.bearings) / look, np.zeros(len(self.crabs))])
+        crab = np.concatenate([np.zeros(nb), self.crabs])
+        heading = np.concatenate([self.bearings, self.crabs])
+        w = 0.5 * self.vehicle.width
+        hws = (self.half_width, w, w + self.p.squeeze_margin)
+        wider = np.full(len(curv), need)
+        squeeze = False
+        for level, hw in enumerate(hws):
+            free = np.concatenate([clearance(pts, curv[:nb], hw, fx),
+                                   crab_clearance(pts, self.crabs, hw, fx)])  # fmt: skip
+            squeeze = level == len(hws) - 1
+            if np.any(free >= need):
+                break
+            wider = free
+        cost = np.abs(heading - p.path_bearing) + 0.15 * (crab != 0.0)
+        cost = cost + 0.5 * (need - np.minimum(wider, need)) / need  # keep clear where it can
+        side = np.sign(heading)
+        if self.side != 0:
+            cost = cost + 0.35 * (side == -self.side)
+        if self.avoid_side != 0:
+            cost = cost + 0.6 * (side == self.avoid_side)
+        cost = cost + 3.0 * (need - np.minimum(free, need)) / need + 10.0 * (free < need)
+        k = int(np.argmin(cost))
+        return float(curv[k]), float(crab[k]), squeeze
+
+    def output(self, p: Perception) -> Command:
+        k, crab, squeeze = self.best_bearing(p)
+        turn = k if crab == 0.0 else crab
+        if abs(turn) > 0.03:
+            self.side = int(np.sign(turn))
+        speed = self.p.squeeze_speed if squeeze else self.p.slow_speed
+        return Command(speed, k, crab)
+
+    def evaluate(self, p: Perception, inhibition: float = 0.0) -> State:
+        st = super().evaluate(p, inhibition)
+        if st.s == 0.0:
+            self.side = 0
+        return st
+
+
+class BackOff(Behaviour):
+    """The bumper reports a rigid contact, or a critical obstacle has kept the robot stopped
+    for stall_time: back off backoff_distance (unless the rear map is blocked), ask for the
+    contact to be marked critical in the map (``mark``), and make the evasion try the other
+    side next time."""
+
+    name = "back_off"
+
+    def __init__(self, vehicle: Any, params: ControlParams | None = None, evade=None) -> None:
+        super().__init__(vehicle, params)
+        self.remaining = 0.0  # [m] still to back off
+        self.evade = evade
+        self.mark: tuple[float, float] | None = None  # world (x, y) to mark, once
+        self.contacts = 0
+        self.backoffs = 0
+        self._stopped_since: float | None = None
+        self._last_t: float | None = None
+        self._was_rigid = False
+
+    def observe(self, p: Perception, stopped_by_critical: bool) -> None:
+        """Updates the trigger from the bumper and the stall timer (once per cycle)."""
+        dt = 0.0 if self._last_t is None else p.t - self._last_t
+        self._last_t = p.t
+        if self.remaining > 0.0:
+            self.remaining -= abs(p.speed) * dt
+            if self.remaining <= 0.0:
+                self.remaining = 0.0
+        rigid = bool(p.bumper is not None and p.bumper.rigid)
+        if rigid and not self._was_rigid:
+            self.contacts += 1
+            self.mark = tuple(p.bumper.point)
+            self._trigger()
+        self._was_rigid = rigid
+        if stopped_by_critical and abs(p.speed) < 0.02 and self.remaining == 0.0:
+            self._stopped_since = p.t if self._stopped_since is None else self._stopped_since
+            if p.t - self._stopped_since >= self.p.stall_time:
+                self._trigger()
+        else:
+            self._stopped_since = None
+
+    def _trigger(self) -> None:
+        if self.remaining == 0.0:
+            self.backoffs += 1
+        self.remaining = self.p.backoff_distance
+        self._stopped_since = None
+        if self.evade is not None:
+            self.evade.avoid_side = self.evade.side if self.evade.side != 0 else 1
+            self.evade.side = -self.evade.avoid_side
+
+    def stimulation(self, p: Perception) -> float:
+        if self.remaining <= 0.0:
+            return 0.0
+        rear = p.points(True, self.vehicle)
+        rear_x = self.vehicle.front_x - self.vehicle.length
+        behind = rear[(rear[:, 0] < rear_x) & (np.abs(rear[:, 1]) < 0.5 * self.vehicle.width)]
+        if len(behind) and float(rear_x - behind[:, 0].max()) < 0.3:
+            self.remaining = 0.0
+            return 0.0
+        return 1.0
+
+    def output(self, p: Perception) -> Command:
+        return Command(-self.p.reverse_speed, 0.0)
+
+
+def weighted_fusion(states: list[State]) -> tuple[float, Command]:
+    """Activity-weighted average of the outputs; activity: the largest input activity."""
+    w = sum(s.a for s in states)
+    if w <= 0.0:
+        return 0.0, Command()
+    return max(s.a for s in states), Command(
+        sum(s.a * s.u.speed for s in states) / w,
+        sum(s.a * s.u.curvature for s in states) / w,
+        sum(s.a * s.u.crab for s in states) / w,
+    )
+
+
+def maximum_fusion(states: list[State]) -> tuple[float, Command]:
+    """The output of the most active behaviour."""
+    best = max(states, key=lambda s: s.a, default=None)
+    return (0.0, Command()) if best is None or best.a <= 0.0 else (best.a, best.u)
+
+
+def min_speed_fusion(states: list[State], v_max: float) -> float:
+    """[m/s] the allowed speed: each limit behaviour allows v_max - a (v_max - v); the smallest
+    allowed speed wins (safety first)."""
+    allowed = [v_max - s.a * (v_max - s.u.speed) for s in states if s.a > 0.0]
+    return min(allowed, default=v_max)

@@ -1,0 +1,264 @@
+"""The closed loop: world -> sensor -> perception (Pipeline) -> virtual sensors -> behaviours ->
+vehicle, once per vertical scan (the panned LMS291, 75 scans/s) or per frame (spinning LiDARs).
+
+    res = undergrowth.control.drive("forest_trail", cfg, sensor="ravon_lms291_pan")
+    res.summary()   # time, mean speed, creep time, contacts, back-offs, collisions, reached
+
+A collision is the footprint overlapping a critical truth cell (``ug.CRITICAL_OBSTACLES``:
+trunks, rocks higher than the robot, low branches, ditches, steps) of the simulator's truth
+map at 0.1 m.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from undergrowth.config import Config
+from undergrowth.control.behaviours import Perception
+from undergrowth.control.network import Network
+from undergrowth.control.perception import make_perception
+from undergrowth.control.vehicle import ControlParams, Vehicle, VehicleState
+
+__all__ = ["DriveResult", "PathSensor", "drive"]
+
+log = logging.getLogger("undergrowth.control")
+
+
+@dataclass
+class DriveResult:
+    """A closed-loop drive. Arrays per control cycle: t [s], path (x, y [m]), yaw [rad],
+    speed [m/s], mode (the network's); events: (t, kind, x, y) for contact, back_off,
+    collision, mark."""
+
+    scenario: str
+    system: str
+    sensor: str
+    reached: bool = False
+    t: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    path: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    yaw: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    speed: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    mode: list[str] = field(default_factory=list)
+    events: list[tuple[float, str, float, float]] = field(default_factory=list)
+    contacts: int = 0
+    back_offs: int = 0
+    collisions: int = 0
+    stuck: str = ""  # why the drive ended early ("" if it reached the goal or timed out)
+    wall_s: float = 0.0
+    goal: tuple[float, float] = (math.nan, math.nan)
+
+    @property
+    def time(self) -> float:
+        return float(self.t[-1]) if len(self.t) else 0.0
+
+    @property
+    def distance(self) -> float:
+        return float(np.sum(np.hypot(*np.diff(self.path, axis=0).T))) if len(self.path) > 1 else 0.0
+
+    def time_in(self, mode: str) -> float:
+        if len(self.t) < 2:
+            return 0.0
+        dt = np.diff(self.t, prepend=self.t[0])
+        return float(dt[np.array(self.mode) == mode].sum())
+
+    @property
+    def success(self) -> bool:
+        """Reached the goal without a collision."""
+        return self.reached and self.collisions == 0
+
+    def summary(self) -> dict[str, Any]:
+        return {
+            "scenario": self.scenario,
+            "system": self.system,
+            "sensor": self.sensor,
+            "reached": self.reached,
+            "success": self.success,
+            "time_s": round(self.time, 2),
+            "distance_m": round(self.distance, 2),
+            "mean_speed_mps": round(self.distance / self.time, 3) if self.time > 0 else 0.0,
+            "creep_time_s": round(self.time_in("creep"), 2),
+            "tactile_contacts": self.contacts,
+            "back_offs": self.back_offs,
+            "collisions": self.collisions,
+            "ended": self.stuck or ("reached" if self.reached else "timeout"),
+            "wall_time_s": round(self.wall_s, 1),
+        }
+
+
+class PathSensor:
+    """The path ahead: the look-ahead point of a polyline (the trail, else start -> goal) in
+    the vehicle frame; progress only moves forward."""
+
+    def __init__(self, waypoints: np.ndarray, lookahead: float) -> None:
+        w = np.asarray(waypoints, dtype=float).reshape(-1, 2)
+        seg = np.diff(w, axis=0)
+        self.w, self.seg, self.len = w, seg, np.hypot(seg[:, 0], seg[:, 1])
+        self.cum = np.concatenate([[0.0], np.cumsum(self.len)])
+        self.lookahead, self.s = float(lookahead), 0.0
+
+    @property
+    def length(self) -> float:
+        return float(self.cum[-1])
+
+    def point(self, s: float) -> np.ndarray:
+        s = float(np.clip(s, 0.0, self.length))
+        k = min(int(np.searchsorted(self.cum, s, side="right")) - 1, len(self.len) - 1)
+        f = (s - self.cum[k]) / max(self.len[k], 1e-9)
+        return self.w[k] + f * self.seg[k]
+
+    def project(self, xy: np.ndarray) -> float:
+        """Arc length of the polyline point nearest xy, searched ahead of the last one."""
+        a = self.w[:-1]
+        t = np.clip(np.einsum("ij,ij->i", xy - a, self.seg) / np.maximum(self.len**2, 1e-12), 0, 1)
+        d = np.hypot(*(a + t[:, None] * self.seg - xy).T)
+        s = self.cum[:-1] + t * self.len
+        d = np.where((s >= self.s - 1.0) & (s <= self.s + 6.0), d, np.inf)
+        k = int(np.argmin(d))
+        self.s = max(self.s, float(s[k])) if np.isfinite(d[k]) else self.s
+        return self.s
+
+    def read(self, x: float, y: float, yaw: float) -> tuple[float, float, float]:
+        """(bearing [rad], distance [m]) of the look-ahead point and the goal's distance."""
+        s = self.project(np.array([x, y]))
+        target = self.point(s + self.lookahead)
+        dx, dy = target[0] - x, target[1] - y
+        bearing = (math.atan2(dy, dx) - yaw + math.pi) % (2 * math.pi) - math.pi
+        goal = self.w[-1]
+        return bearing, max(math.hypot(dx, dy), 0.5), math.hypot(goal[0] - x, goal[1] - y)
+
+
+class _Collisions:
+    """Footprint against the critical cells of the truth map."""
+
+    def __init__(self, world: Any, vehicle: Any) -> None:
+        from undergrowth import CRITICAL_OBSTACLES
+
+        self.truth = world.truth_map(resolution=0.1)
+        self.critical = np.isin(self.truth.layers["obstacle"], [int(o) for o in CRITICAL_OBSTACLES])
+        xs = np.arange(vehicle.front_x - vehicle.length, vehicle.front_x + 1e-9, 0.1)
+        ys = np.linspace(-0.5 * vehicle.width, 0.5 * vehicle.width, 15)
+        gx, gy = np.meshgrid(xs, ys)
+        self.local = np.column_stack([gx.ravel(), gy.ravel()])
+
+    def hit(self, x: float, y: float, yaw: float) -> bool:
+        c, s = math.cos(yaw), math.sin(yaw)
+        px = x + c * self.local[:, 0] - s * self.local[:, 1]
+        py = y + s * self.local[:, 0] + c * self.local[:, 1]
+        row, col = self.truth.index(px, py)
+        inside = row >= 0
+        return bool(np.any(self.critical[row[inside], col[inside]]))
+
+
+def _world(scenario: Any, config: Config | None, seed: int):
+    from undergrowth import sim
+
+    if hasattr(scenario, "scan") and hasattr(scenario, "truth_map"):
+        return scenario
+    return sim.load_scenario(scenario, seed=seed, config=config)
+
+
+def drive(
+    scenario: Any,
+    config: Config | None = None,
+    sensor: str = "ravon_lms291_pan",
+    max_time: float = 300.0,
+    system: str = "ours",
+    seed: int = 0,
+    params: ControlParams | None = None,
+    checkpoints: list[float] | None = None,
+    on_checkpoint: Callable[[int, Any, np.ndarray], None] | None = None,
+) -> DriveResult:
+    """Drives the scenario (a name, YAML path, mapping or ``sim.World``) from its start to its
+    goal along its trail, closed loop, until reached or max_time [s] of simulated time.
+
+    system: "ours" (ug.Pipeline), "naive" or "ground_only" (baselines, same behaviours).
+    checkpoints: distances along the path [m] at which on_checkpoint(k, perception, pose) is
+    called (the demo draws the map there)."""
+    from undergrowth import sim
+    from undergrowth.sim.contact import Bumper
+
+    wall = time.perf_counter()
+    world = _world(scenario, config, seed)
+    cfg = (config if config is not None else world.config).copy()
+    p = params if params is not None else ControlParams()
+    s = sim.sensor(sensor)
+    perception = make_perception(system, cfg, world)
+    network = Network(cfg.vehicle, p)
+    vehicle = Vehicle(cfg, p)
+    start = world.start
+    yaw0 = math.atan2(start[1, 0], start[0, 0])
+    vehicle.state = VehicleState(float(start[0, 3]), float(start[1, 3]), yaw0)
+    goal = world.goal if world.goal is not None else world.path[-1]
+    waypoints = world.path if world.path is not None else np.array([start[:2, 3], goal])
+    waypoints = (
+        np.vstack([waypoints, goal]) if np.hypot(*(waypoints[-1] - goal)) > 0.1 else waypoints
+    )
+    path = PathSensor(waypoints, p.lookahead)
+    bumper = Bumper(world, p.bumper_travel, p.bumper_threshold)
+    collide = _Collisions(world, cfg.vehicle)
+    res = DriveResult(world.name, system, s.name, goal=(float(goal[0]), float(goal[1])))
+    ts, xy, yaws, speeds = [], [], [], []
+    pending = sorted(checkpoints or [])
+    in_collision = False
+    dt = s.period
+    pose = world.vehicle_pose(vehicle.state.x, vehicle.state.y, math.degrees(yaw0))
+    for k in range(int(max_time / dt) + 1):
+        t = k * dt
+        st = vehicle.state
+        mount = world.sensor_pose(pose)
+        scan = world.scan(s, mount, t)
+        column = np.zeros(len(scan.points), np.int32) if s.panned else scan.column
+        perception.update(scan, pose, mount, column, t)
+        reading = bumper.query(pose)
+        bearing, dist, to_goal = path.read(st.x, st.y, st.yaw)
+        per = Perception(perception.sensors, reading, bearing, dist, to_goal, st.u,
+                         vehicle.curvature(), t, vehicle.crab())  # fmt: skip
+        decision = network.step(per)
+        ts.append(t), xy.append((st.x, st.y)), yaws.append(st.yaw), speeds.append(st.u)
+        res.mode.append(decision.mode)
+        if decision.mark is not None and np.all(np.isfinite(decision.mark)):
+            perception.mark_critical(decision.mark[0], decision.mark[1], p.mark_radius, t)
+            res.events.append((t, "contact", *decision.mark))
+        if pending and path.s >= pending[0] and on_checkpoint is not None:
+            on_checkpoint(len(checkpoints or []) - len(pending), perception, pose)
+            pending.pop(0)
+        if decision.mode == "done" or to_goal <= p.goal_tolerance:
+            res.reached = True
+            break
+        vehicle.command(decision.command.speed, decision.command.curvature, decision.command.crab)
+        if reading.rigid:
+            vehicle.emergency_stop()
+        nxt = vehicle.advance(dt)
+        if reading.deflection >= bumper.travel - 1e-9 and nxt.u > 0.0:
+            nxt = VehicleState(st.x, st.y, st.yaw, 0.0, nxt.df, nxt.dr)  # pressed to the stop
+        try:
+            new_pose = world.vehicle_pose(nxt.x, nxt.y, math.degrees(nxt.yaw))
+        except ValueError:
+            res.stuck = "left the terrain"
+            break
+        if not vehicle.slope_ok(new_pose, nxt.u >= 0.0):
+            nxt = VehicleState(st.x, st.y, st.yaw, 0.0, nxt.df, nxt.dr)
+            new_pose = pose
+        vehicle.state, pose = nxt, new_pose
+        hit = collide.hit(nxt.x, nxt.y, nxt.yaw)
+        if hit and not in_collision:
+            res.collisions += 1
+            res.events.append((t, "collision", nxt.x, nxt.y))
+        in_collision = hit
+    if pending and on_checkpoint is not None:  # the last checkpoint: the end of the run
+        for _ in list(pending):
+            on_checkpoint(len(checkpoints or []) - len(pending), perception, pose)
+            pending.pop(0)
+    res.t, res.path = np.array(ts), np.array(xy).reshape(-1, 2)
+    res.yaw, res.speed = np.array(yaws), np.array(speeds)
+    res.contacts, res.back_offs = network.back.contacts, network.back.backoffs
+    res.wall_s = time.perf_counter() - wall
+    log.info("drive %s (%s): %s", world.name, system, res.summary())
+    return res

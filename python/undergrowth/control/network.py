@@ -1,0 +1,96 @@
+"""RAVON's behaviour network: the behaviours of ``behaviours.py`` wired with inhibitions and
+fusion nodes (iB2C style, paper Sec. III and VII).
+
+    back_off        inhibits  slow_down, tactile_creep, stop_critical, evade_critical,
+                              follow_path (it owns the robot while it backs off)
+    evade_critical  inhibits  follow_path (its steering takes over as it grows active)
+    motion fusion   weighted by activity over follow_path, evade_critical, back_off
+    safety fusion   the smallest allowed forward speed over slow_down, tactile_creep,
+                    stop_critical (backing off is limited by back_off itself: the rear map)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from undergrowth.control.behaviours import (
+    BackOff,
+    Command,
+    EvadeCritical,
+    FollowPath,
+    Perception,
+    SlowDown,
+    State,
+    StopCritical,
+    TactileCreep,
+    min_speed_fusion,
+    weighted_fusion,
+)
+from undergrowth.control.vehicle import ControlParams
+
+__all__ = ["Decision", "Network"]
+
+
+@dataclass(frozen=True)
+class Decision:
+    """The network's cycle: the fused command, the allowed speed, the mode (the most telling
+    active behaviour) and every behaviour's state."""
+
+    command: Command
+    allowed: float
+    mode: str
+    states: dict[str, State]
+    mark: tuple[float, float] | None = None
+
+
+class Network:
+    """Builds the behaviours for a vehicle (``ug.Config().vehicle``) and runs one cycle per
+    ``step(perception)``."""
+
+    def __init__(self, vehicle: Any, params: ControlParams | None = None) -> None:
+        self.vehicle = vehicle
+        self.p = params if params is not None else ControlParams()
+        self.follow = FollowPath(vehicle, self.p)
+        self.slow = SlowDown(vehicle, self.p)
+        self.creep = TactileCreep(vehicle, self.p)
+        self.stop = StopCritical(vehicle, self.p)
+        self.evade = EvadeCritical(vehicle, self.p)
+        self.back = BackOff(vehicle, self.p, evade=self.evade)
+        self._stopped = False
+
+    def step(self, p: Perception) -> Decision:
+        self.back.observe(p, self._stopped)
+        back = self.back.evaluate(p)
+        mark, self.back.mark = self.back.mark, None
+        slow = self.slow.evaluate(p, back.a)
+        creep = self.creep.evaluate(p, back.a)
+        stop = self.stop.evaluate(p, back.a)
+        evade = self.evade.evaluate(p, back.a)
+        follow = self.follow.evaluate(p, max(back.a, evade.a))
+        _, motion = weighted_fusion([follow, evade, back])
+        allowed = min_speed_fusion([slow, creep, stop], self.vehicle.max_speed)
+        squeeze = evade.a > 0.0 and evade.u.speed <= self.p.squeeze_speed
+        if squeeze:  # squeezing through a gap only the narrow margin leaves
+            allowed = min(allowed, self.p.squeeze_speed)
+        speed = min(motion.speed, allowed) if motion.speed > 0.0 else motion.speed
+        self._stopped = stop.a > 0.0
+        if back.a > 0.0:
+            mode = "back_off"
+        elif stop.a > 0.0:
+            mode = "stop"
+        elif creep.a > 0.0:
+            mode = "creep"
+        elif squeeze:
+            mode = "squeeze"
+        elif evade.a > 0.0:
+            mode = "evade"
+        elif slow.a > 0.0:
+            mode = "slow"
+        elif follow.a > 0.0:
+            mode = "follow"
+        else:
+            mode = "done"
+        states = {s.name: s for s in (follow, slow, creep, stop, evade, back)}
+        cmd = Command(speed, motion.curvature, motion.crab)
+        return Decision(cmd, allowed, mode, states, mark)

@@ -1,0 +1,187 @@
+"""RAVON's drive (paper Sec. III): four-wheel drive with independent front and rear steering.
+
+Kinematics of the equivalent bicycle, rigid body, no slip. The reference point is the vehicle
+frame's origin, midway between the front wheels; the rear axle lies ``wheelbase`` behind it.
+Both axles share the longitudinal speed ``u`` [m/s] (vehicle x); the front axle moves at the
+front steering angle df, the rear at dr, so
+
+    lateral speed at the front axle   v_y = u tan(df)
+    yaw rate                          w   = u (tan(df) - tan(dr)) / L
+    turning radius (to the ICR)       R   = L / (tan(df) - tan(dr))
+
+Normal (double-Ackermann) steering turns both axles opposite ways (dr = -df: the smallest
+radius, the rear wheels on the front wheels' track); parallel (crab) steering turns them the
+same way (dr = df): the robot moves sideways at angle df without turning. A command is a
+curvature k [1/m] (yaw per metre driven along x) and a crab angle b [rad]:
+
+    tan(df) = tan(b) + k L / 2,   tan(dr) = tan(b) - k L / 2.
+
+Speed, size and slope limits come from ``ug.Config``'s vehicle section; acceleration and
+steering limits, which the configuration does not hold, from :class:`ControlParams`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from undergrowth.config import Config
+
+__all__ = ["ControlParams", "Vehicle", "VehicleState", "wheelbase"]
+
+
+@dataclass
+class ControlParams:
+    """Parameters of the drive and the behaviours that ``ug.Config`` does not hold (every
+    size, speed and slope limit of the robot comes from ``Config.vehicle``)."""
+
+    max_accel: float = 1.0  # [m/s^2] speeding up
+    max_decel: float = 2.0  # [m/s^2] ordinary braking
+    emergency_decel: float = 8.0  # [m/s^2] the bumper's safety stop (paper Sec. III)
+    max_steer_deg: float = 35.0  # [deg] largest wheel angle, front and rear
+    steer_rate_deg: float = 90.0  # [deg/s] how fast a wheel turns
+    # behaviours
+    slow_speed: float = 1.0  # [m/s] near obstacles rated < 0.5 (traversable at reduced speed)
+    slow_distance: float = 4.0  # [m] obstacles this close to the footprint slow the robot
+    creep_distance: float = 0.7  # [m] tactile obstacles (rating >= 0.5) this close: creep
+    evade_distance: float = 6.0  # [m] critical obstacles this close in the corridor: evade
+    evade_free: float = 2.5  # [m] an arc free this far is a way out
+    stop_margin: float = 0.35  # [m] stop this far before a critical obstacle (plus braking)
+    corridor_margin: float = 0.2  # [m] lateral margin of the swept corridor on each side
+    # [m] margin where nothing wider is free (squeezing, at creep speed): negative accepts
+    # obstacle fields (0.2 m) whose centre lies up to a field inside the footprint's edge
+    squeeze_margin: float = -0.2
+    squeeze_speed: float = 0.8  # [m/s] through such a gap (not creeping: a slow pass lets
+    # the map pile up false critical fields in bushes, see docs/control.md)
+    lookahead: float = 3.0  # [m] pure-pursuit look-ahead along the path
+    goal_tolerance: float = 1.5  # [m] goal reached within this distance
+    reverse_speed: float = 0.4  # [m/s] backing off
+    backoff_distance: float = 2.5  # [m] how far to back off after a contact or a stall
+    stall_time: float = 2.0  # [s] stopped this long by a critical obstacle: back off
+    # bumper (python/undergrowth/sim/contact.py)
+    bumper_travel: float = 0.10  # [m] spring travel of the bumper ahead of the footprint
+    bumper_threshold: float = 0.04  # [m] deflection that reports a rigid contact
+    mark_radius: float = 0.35  # [m] disc marked critical where the bumper met a rigid object
+
+
+def wheelbase(config: Config) -> float:
+    """[m] front to rear axle, as the simulator places the wheels (length - wheel diameter)."""
+    v = config.vehicle
+    return float(v.length - v.wheel_diameter)
+
+
+@dataclass
+class VehicleState:
+    """Pose of the vehicle frame in the world (x, y [m], yaw [rad]), longitudinal speed u
+    [m/s], wheel angles df, dr [rad]."""
+
+    x: float = 0.0
+    y: float = 0.0
+    yaw: float = 0.0
+    u: float = 0.0
+    df: float = 0.0
+    dr: float = 0.0
+
+
+@dataclass
+class Vehicle:
+    """The kinematic vehicle: ``command`` sets targets, ``step`` integrates dt [s] exactly
+    (a rotation about the instantaneous centre of rotation)."""
+
+    config: Config
+    params: ControlParams = field(default_factory=ControlParams)
+    state: VehicleState = field(default_factory=VehicleState)
+
+    def __post_init__(self) -> None:
+        self.L = wheelbase(self.config)
+        self._u_target = 0.0
+        self._df_target = 0.0
+        self._dr_target = 0.0
+        self.emergency = False
+
+    @property
+    def max_steer(self) -> float:
+        return math.radians(self.params.max_steer_deg)
+
+    @property
+    def max_curvature(self) -> float:
+        """[1/m] tightest normal-steering curvature: 2 tan(max steer) / L."""
+        return 2.0 * math.tan(self.max_steer) / self.L
+
+    def curvature(self) -> float:
+        """[1/m] yaw per metre along x at the current wheel angles."""
+        s = self.state
+        return (math.tan(s.df) - math.tan(s.dr)) / self.L
+
+    def crab(self) -> float:
+        """[rad] crab angle at the current wheel angles: atan of the mean of their tangents."""
+        s = self.state
+        return math.atan(0.5 * (math.tan(s.df) + math.tan(s.dr)))
+
+    def turning_radius(self) -> float:
+        """[m] signed distance of the ICR from the vehicle's x axis (inf: straight)."""
+        d = math.tan(self.state.df) - math.tan(self.state.dr)
+        return math.inf if abs(d) < 1e-12 else self.L / d
+
+    def wheel_angles(self, curvature: float, crab: float = 0.0) -> tuple[float, float]:
+        """(df, dr) [rad] for a curvature [1/m] and crab angle [rad], within the steering limit
+        (the curvature gives way first)."""
+        tb = math.tan(float(np.clip(crab, -self.max_steer, self.max_steer)))
+        room = max(0.0, math.tan(self.max_steer) - abs(tb))
+        half = float(np.clip(0.5 * curvature * self.L, -room, room))
+        return math.atan(tb + half), math.atan(tb - half)
+
+    def command(self, speed: float, curvature: float, crab: float = 0.0) -> None:
+        """Targets: longitudinal speed [m/s] (within +-vehicle.max_speed), curvature, crab."""
+        v = self.config.vehicle.max_speed
+        self._u_target = float(np.clip(speed, -v, v))
+        self._df_target, self._dr_target = self.wheel_angles(curvature, crab)
+
+    def emergency_stop(self) -> None:
+        """The bumper's safety system: brake at emergency_decel until stopped."""
+        self.emergency = True
+        self._u_target = min(self._u_target, 0.0)
+
+    def _ramp(self, now: float, target: float, up: float, down: float) -> float:
+        if target > now:
+            return min(target, now + up) if now >= 0 else min(target, now + down)
+        return max(target, now - down) if now > 0 else max(target, now - up)
+
+    def advance(self, dt: float) -> VehicleState:
+        """The state after dt [s] (the vehicle's own state is not changed)."""
+        s, p = self.state, self.params
+        decel = p.emergency_decel if self.emergency else p.max_decel
+        u = self._ramp(s.u, self._u_target, p.max_accel * dt, decel * dt)
+        rate = math.radians(p.steer_rate_deg) * dt
+        df = s.df + float(np.clip(self._df_target - s.df, -rate, rate))
+        dr = s.dr + float(np.clip(self._dr_target - s.dr, -rate, rate))
+        um = 0.5 * (s.u + u)  # speed over the step
+        vy = um * math.tan(df)
+        w = um * (math.tan(df) - math.tan(dr)) / self.L
+        c, sn = math.cos(s.yaw), math.sin(s.yaw)
+        if abs(w) < 1e-9:
+            dx, dy = um * dt, vy * dt
+        else:  # rotate about the ICR at (-vy / w, um / w) in the vehicle frame
+            a = w * dt
+            dx = (um * math.sin(a) - vy * (1.0 - math.cos(a))) / w
+            dy = (um * (1.0 - math.cos(a)) + vy * math.sin(a)) / w
+        x, y = s.x + c * dx - sn * dy, s.y + sn * dx + c * dy
+        if self.emergency and u == 0.0:
+            self.emergency = False
+        return VehicleState(x, y, s.yaw + w * dt, u, df, dr)
+
+    def step(self, dt: float) -> VehicleState:
+        self.state = self.advance(dt)
+        return self.state
+
+    def slope_ok(self, pose: np.ndarray, forward: bool) -> bool:
+        """True if the pose's pitch is within the climbing / descending limits for the
+        direction of travel (config vehicle.climb_limit_deg, descent_limit_deg)."""
+        v = self.config.vehicle
+        nose_up = math.asin(float(np.clip(pose[2, 0], -1.0, 1.0)))  # R[2, 0] = -sin(pitch)
+        climb = nose_up if forward else -nose_up
+        return v.descent_limit_deg >= math.degrees(-climb) and math.degrees(climb) <= (
+            v.climb_limit_deg
+        )
