@@ -102,9 +102,10 @@ def test_analyze_a_real_semantickitti_frame(tmp_path, shared_data):
 
 
 def test_demo_writes_pictures_and_a_summary(tmp_path):
-    r = runner.invoke(app, ["demo", "--output", str(tmp_path)])
+    r = runner.invoke(app, ["demo", "--output", str(tmp_path), "--no-closed-loop"])
     assert r.exit_code == 0, r.output
     summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["closed_loop"] is None  # the trail drive: tests/test_control_demo.py
     rows = summary["scans"]
     drive = summary["drive"]
     assert drive["scans"] > 600 and drive["distance_m"] == pytest.approx(9.0, abs=0.05)

@@ -7,6 +7,7 @@ undergrowth demo [--output DIR]
 undergrowth run RECORDING... [--workers N | --ray local]
 undergrowth eval DATASET_OR_SCENARIO... [--timing] [--workers N | --ray local]
 undergrowth sim SCENARIO --sensor NAME
+undergrowth sim-eval --courses N --seed S [--sensor NAME] [--json FILE]
 """
 
 from __future__ import annotations
@@ -298,12 +299,17 @@ _register_sim()
 def demo(
     output: Path = typer.Option(Path("results/demo"), "--output", "-o", help="Output folder."),
     config: Path | None = typer.Option(None, "--config", "-c", help="Configuration YAML."),
+    closed_loop: bool = typer.Option(
+        True, "--closed-loop/--no-closed-loop", help="Drive the forest trail closed loop."
+    ),
+    max_time: float = typer.Option(300.0, "--max-time", help="[s] simulated time for the trail."),
 ) -> None:
-    """Run the analyzer on the built-in scenes and write pictures and a summary."""
+    """Run the analyzer on the built-in scenes, drive to the forest edge and drive the forest
+    trail closed loop; write pictures and a summary."""
     from undergrowth.demo import run_demo
 
     cfg = _load_config(config)
-    rows, drive = run_demo(output, cfg)
+    rows, drive, trail = run_demo(output, cfg, closed_loop=closed_loop, max_time=max_time)
     table = Table(title="undergrowth demo: built-in vertical scans of RAVON's LMS291")
     for col in ("scan", "points", "expected", "found", "critical", "picture"):
         table.add_column(col, justify="right" if col in ("points", "critical") else "left")
@@ -324,9 +330,63 @@ def demo(
         f"{drive['pipeline_ms_median']:.2f} ms per scan (median); map vs truth within 12 m: "
         f"critical recall {a['critical_recall']:.2f}, false critical {a['false_critical']:.3f}"
     )
+    if trail is not None:
+        console.print(_drive_table(trail, "forest_trail closed loop (paper Sec. VIII-B)"))
     console.print(
-        f"pictures (gallery.png, scan_*.png, forest_edge_*.png) and summary.json in {output}/"
+        f"pictures (gallery.png, scan_*.png, forest_edge_*.png, forest_trail_*.png) and "
+        f"summary.json in {output}/"
     )
+
+
+@app.command("sim-eval")
+def sim_eval_command(
+    courses: int = typer.Option(20, "--courses", "-n", help="Random courses to drive."),
+    seed: int = typer.Option(0, "--seed", "-s", help="Seed of the courses."),
+    sensor: str = typer.Option("ravon_lms291_pan", "--sensor", help="Simulated sensor model."),
+    json_out: Path | None = typer.Option(None, "--json", help="Write per-course results here."),
+    systems: str = typer.Option("ours,naive,ground_only", "--systems", help="Comma-separated."),
+    max_time: float = typer.Option(240.0, "--max-time", help="[s] simulated time per course."),
+    workers: int = typer.Option(0, "--workers", "-w", help="Processes (0: one per CPU)."),
+) -> None:
+    """Closed-loop drives over random courses of mixed difficulty: our system against a naive
+    height-threshold grid and a ground-only map, all driven by the same behaviours."""
+    import json
+    import os
+
+    from undergrowth.config import atomic_write_text
+    from undergrowth.control.evaluate import sim_eval
+
+    names = tuple(s.strip() for s in systems.split(",") if s.strip())
+    try:
+        rep = sim_eval(courses, seed, sensor, names, max_time, workers or os.cpu_count() or 1)
+    except ValueError as e:
+        _fail(str(e))
+    table = Table(title=f"undergrowth sim-eval: {courses} random courses, seed {seed}, {sensor}")
+    for col in ("system", "success", "reached", "collisions", "stalled", "mean time [s]",
+                "mean speed [m/s]", "contacts", "back-offs"):  # fmt: skip
+        table.add_column(col, justify="left" if col == "system" else "right")
+    for name, r in rep["summary"].items():
+        table.add_row(name, f"{100 * r['success_rate']:.0f}%", f"{100 * r['reached_rate']:.0f}%",
+                      f"{r['collisions']} ({r['courses_with_collision']} courses)",
+                      str(r["stalled"]), str(r["mean_time_s"]), str(r["mean_speed_mps"]),
+                      str(r["tactile_contacts"]), str(r["back_offs"]))  # fmt: skip
+    console.print(table)
+    if json_out is not None:
+        atomic_write_text(json_out, json.dumps(rep, indent=2) + "\n")
+        console.print(f"wrote {json_out}")
+
+
+def _drive_table(s: dict, title: str) -> Table:
+    table = Table(title=title)
+    for col in ("time [s]", "mean speed [m/s]", "creep [s]", "contacts", "back-offs",
+                "collisions", "reached"):  # fmt: skip
+        table.add_column(col, justify="right")
+    reached = "[green]yes[/]" if s["reached"] else f"[red]no[/] ({s['ended']})"
+    table.add_row(str(s["time_s"]), str(s["mean_speed_mps"]), str(s["creep_time_s"]),
+                  str(s["tactile_contacts"]), str(s["back_offs"]),
+                  str(s["collisions"]) if s["collisions"] == 0 else f"[red]{s['collisions']}[/]",
+                  reached)  # fmt: skip
+    return table
 
 
 if __name__ == "__main__":

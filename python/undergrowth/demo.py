@@ -1,10 +1,12 @@
-"""The demo: the built-in synthetic scans, then RAVON driving to the border of a forest in the
-simulator (the paper's Sec. VIII-A), with the map and the sector maps it builds on the way."""
+"""The demo: the built-in synthetic scans, RAVON driving to the border of a forest in the
+simulator (the paper's Sec. VIII-A) with the map and the sector maps it builds on the way, and
+RAVON driving the forest trail on its own, closed loop (Sec. VIII-B, Fig. 11 and 12)."""
 
 from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -73,8 +75,69 @@ def forest_edge_drive(output: Path, config: Config | None = None) -> dict:
     }
 
 
-def run_demo(output: Path, config: Config | None = None) -> list[dict]:
-    """Analyses every synthetic scan; returns one summary row per scan."""
+#: Checkpoints of the forest trail drive [m along the trail] (paper Fig. 12): the start, the
+#: bushes that squeeze the path, the end.
+TRAIL_CHECKPOINTS = (1.0, 14.0, 34.5)
+
+
+def _snapshot(label: str, perception, pose: np.ndarray, path: np.ndarray) -> dict:
+    """What Fig. 12 needs of one checkpoint, copied (the map moves on)."""
+    from types import SimpleNamespace
+
+    grid = perception.pipe.map
+    layers = {k: np.array(grid.layers[k]) for k in ("rating", "critical", "known")}
+    return {
+        "label": label,
+        "grid": SimpleNamespace(layers=layers, origin=grid.origin, resolution=grid.resolution),
+        "pose": pose.copy(),
+        "path": path,
+        "sensors": perception.sensors,
+        "regions": perception.pipe.regions,
+    }
+
+
+def forest_trail_drive(
+    output: Path, config: Config | None = None, sensor: str = "ravon_lms291_pan",
+    max_time: float = 300.0,
+) -> tuple[dict, Any]:  # fmt: skip
+    """RAVON drives ``forest_trail`` closed loop with its panned LMS291 (paper Sec. VIII-B);
+    writes the path over the terrain (Fig. 11, forest_trail_drive.png) and the map and front
+    sector maps at three checkpoints (Fig. 12, forest_trail_checkpoints.png); returns the
+    drive's summary and the DriveResult."""
+    from undergrowth import control, sim
+    from undergrowth.viz.drive_figures import checkpoint_figure, drive_figure
+
+    world = sim.load_scenario("forest_trail", seed=0, config=config)
+    snaps: list[dict] = []
+    trail: list[np.ndarray] = []
+
+    def on_checkpoint(k: int, perception, pose: np.ndarray) -> None:
+        label = f"checkpoint ({k + 1})"
+        trail.append(pose[:2, 3].copy())
+        snaps.append(_snapshot(label, perception, pose, np.array(trail)))
+
+    res = control.drive(world, config, sensor=sensor, max_time=max_time,
+                        checkpoints=list(TRAIL_CHECKPOINTS),
+                        on_checkpoint=on_checkpoint)  # fmt: skip
+    for snap in snaps:  # the path driven up to each checkpoint
+        end = int(np.argmin(np.hypot(*(res.path - snap["pose"][:2, 3]).T)))
+        snap["path"] = res.path[: end + 1]
+    cfg = world.config
+    drive_figure(output / "forest_trail_drive.png", world, res,
+                 checkpoints=[s["pose"][:2, 3] for s in snaps])  # fmt: skip
+    checkpoint_figure(output / "forest_trail_checkpoints.png", snaps, vehicle=cfg.vehicle,
+                      title="forest_trail: map and front sector maps at the checkpoints "
+                      "(Fig. 12)")  # fmt: skip
+    summary = res.summary()
+    summary["pictures"] = ["forest_trail_drive.png", "forest_trail_checkpoints.png"]
+    return summary, res
+
+
+def run_demo(
+    output: Path, config: Config | None = None, closed_loop: bool = True, max_time: float = 300.0
+) -> tuple[list[dict], dict, dict | None]:
+    """Analyses every synthetic scan, drives to the forest edge and (closed_loop) drives the
+    forest trail; returns the scan rows, the forest-edge summary and the trail's summary."""
     output = Path(output)
     output.mkdir(parents=True, exist_ok=True)
     for old in output.glob("scan_*.png"):
@@ -117,8 +180,9 @@ def run_demo(output: Path, config: Config | None = None) -> list[dict]:
     gallery.sort(key=lambda g: GALLERY.index(g[0].split(":")[0]))
     scan_gallery(output / "gallery.png", gallery)
     drive_summary = forest_edge_drive(output, config)
+    trail = forest_trail_drive(output, config, max_time=max_time)[0] if closed_loop else None
     atomic_write_text(
         output / "summary.json",
-        json.dumps({"scans": rows, "drive": drive_summary}, indent=2) + "\n",
+        json.dumps({"scans": rows, "drive": drive_summary, "closed_loop": trail}, indent=2) + "\n",
     )
-    return rows, drive_summary
+    return rows, drive_summary, trail

@@ -174,13 +174,15 @@ def drive(
     params: ControlParams | None = None,
     checkpoints: list[float] | None = None,
     on_checkpoint: Callable[[int, Any, np.ndarray], None] | None = None,
+    stall_after: float = 45.0,
 ) -> DriveResult:
     """Drives the scenario (a name, YAML path, mapping or ``sim.World``) from its start to its
     goal along its trail, closed loop, until reached or max_time [s] of simulated time.
 
     system: "ours" (ug.Pipeline), "naive" or "ground_only" (baselines, same behaviours).
     checkpoints: distances along the path [m] at which on_checkpoint(k, perception, pose) is
-    called (the demo draws the map there)."""
+    called (the demo draws the map there). stall_after [s]: the drive ends ("stalled") when
+    the robot has not come 0.5 m further along the path for this long."""
     from undergrowth import sim
     from undergrowth.sim.contact import Bumper
 
@@ -207,6 +209,7 @@ def drive(
     ts, xy, yaws, speeds = [], [], [], []
     pending = sorted(checkpoints or [])
     in_collision = False
+    best_s, best_t = 0.0, 0.0
     dt = s.period
     pose = world.vehicle_pose(vehicle.state.x, vehicle.state.y, math.degrees(yaw0))
     for k in range(int(max_time / dt) + 1):
@@ -231,6 +234,11 @@ def drive(
             pending.pop(0)
         if decision.mode == "done" or to_goal <= p.goal_tolerance:
             res.reached = True
+            break
+        if path.s > best_s + 0.5:
+            best_s, best_t = path.s, t
+        elif t - best_t > stall_after:
+            res.stuck = "stalled"
             break
         vehicle.command(decision.command.speed, decision.command.curvature, decision.command.crab)
         if reading.rigid:

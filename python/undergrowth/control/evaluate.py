@@ -1,0 +1,99 @@
+"""``undergrowth sim-eval``: closed-loop drives over random courses for our system and two
+baselines driven by the same behaviours (see ``perception.py``).
+
+Course i of ``sim_eval(courses=N, seed=S)`` is ``sim.load_scenario("random", seed=S * 1000 + i,
+difficulty=d_i)`` with d_i spread evenly over [0.1, 0.9] (mixed difficulty). A course is a
+success when the robot reaches the goal (40 m along a trail) with no collision.
+"""
+
+from __future__ import annotations
+
+import logging
+from typing import Any
+
+import numpy as np
+
+from undergrowth.control.perception import SYSTEMS
+from undergrowth.parallel import map_tasks
+
+__all__ = ["courses_of", "run_course", "sim_eval", "summarise"]
+
+log = logging.getLogger("undergrowth.control")
+
+
+def courses_of(n: int, seed: int) -> list[tuple[int, float]]:
+    """(scenario seed, difficulty) of each of n courses."""
+    if n < 1:
+        raise ValueError(f"courses: need at least 1, got {n}")
+    diffs = np.linspace(0.1, 0.9, n) if n > 1 else np.array([0.5])
+    return [(seed * 1000 + i, round(float(d), 3)) for i, d in enumerate(diffs)]
+
+
+def run_course(task: tuple[str, int, float, str, float]) -> dict[str, Any]:
+    """One drive: (system, scenario seed, difficulty, sensor, max_time) -> its summary."""
+    from undergrowth import sim
+    from undergrowth.control.loop import drive
+
+    system, seed, difficulty, sensor, max_time = task
+    world = sim.load_scenario("random", seed=seed, difficulty=difficulty)
+    res = drive(world, sensor=sensor, max_time=max_time, system=system, seed=seed)
+    out = res.summary()
+    out.update({"course_seed": seed, "difficulty": difficulty})
+    return out
+
+
+def summarise(rows: list[dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    """Per system: courses, success rate, reached rate, collisions (total and courses with
+    one), stalls, mean time and mean speed over the courses reached."""
+    out = {}
+    for system in dict.fromkeys(r["system"] for r in rows):
+        mine = [r for r in rows if r["system"] == system]
+        reached = [r for r in mine if r["reached"]]
+        out[system] = {
+            "courses": len(mine),
+            "success_rate": round(sum(r["success"] for r in mine) / len(mine), 3),
+            "reached_rate": round(len(reached) / len(mine), 3),
+            "collisions": int(sum(r["collisions"] for r in mine)),
+            "courses_with_collision": int(sum(r["collisions"] > 0 for r in mine)),
+            "stalled": int(sum(r["ended"] == "stalled" for r in mine)),
+            "mean_time_s": round(float(np.mean([r["time_s"] for r in reached])), 1)
+            if reached
+            else None,
+            "mean_speed_mps": round(float(np.mean([r["mean_speed_mps"] for r in reached])), 3)
+            if reached
+            else None,
+            "tactile_contacts": int(sum(r["tactile_contacts"] for r in mine)),
+            "back_offs": int(sum(r["back_offs"] for r in mine)),
+        }
+    return out
+
+
+def sim_eval(
+    courses: int,
+    seed: int = 0,
+    sensor: str = "ravon_lms291_pan",
+    systems: tuple[str, ...] = SYSTEMS,
+    max_time: float = 240.0,
+    workers: int = 1,
+) -> dict[str, Any]:
+    """Drives every system over every course; returns {"courses": per-course rows,
+    "summary": per-system figures, "settings": ...}."""
+    unknown = [s for s in systems if s not in SYSTEMS]
+    if unknown:
+        raise ValueError(f"unknown system '{unknown[0]}'; choose from {', '.join(SYSTEMS)}")
+    from undergrowth import sim
+
+    sim.sensor(sensor)  # unknown names fail here, before any process starts
+    tasks = [(s, cs, d, sensor, max_time) for cs, d in courses_of(courses, seed) for s in systems]
+    rows = map_tasks(run_course, tasks, workers=workers)
+    return {
+        "settings": {
+            "courses": courses,
+            "seed": seed,
+            "sensor": sensor,
+            "max_time_s": max_time,
+            "systems": list(systems),
+        },  # fmt: skip
+        "summary": summarise(rows),
+        "courses": rows,
+    }
