@@ -1,0 +1,171 @@
+"""Behaviour semantics: activity, inhibition, fusion, and each behaviour on sector maps made in
+code (no simulator)."""
+
+import math
+
+import numpy as np
+import pytest
+
+import undergrowth as ug
+from undergrowth.control.behaviours import (
+    BackOff,
+    Command,
+    EvadeCritical,
+    FollowPath,
+    Perception,
+    SlowDown,
+    State,
+    StopCritical,
+    TactileCreep,
+    maximum_fusion,
+    min_speed_fusion,
+    obstacle_points,
+    weighted_fusion,
+)
+from undergrowth.control.network import Network
+from undergrowth.control.perception import fill_sectors
+from undergrowth.control.vehicle import ControlParams
+from undergrowth.pipeline import Pipeline
+
+CFG = ug.Config()
+V = CFG.vehicle
+REGIONS = Pipeline(CFG).regions
+
+
+def sensors(*obstacles):
+    """Sector maps for obstacles (x, y [m] vehicle frame = world, Obstacle type, rating)."""
+    if not obstacles:
+        xy, types, ratings = np.zeros((0, 2)), np.zeros(0, np.uint8), np.zeros(0, np.float32)
+    else:
+        a = np.array(obstacles, dtype=float)
+        xy, types, ratings = a[:, :2], a[:, 2].astype(np.uint8), a[:, 3].astype(np.float32)
+    return fill_sectors(REGIONS, xy, types, ratings, np.eye(4), V)
+
+
+def perceive(*obstacles, **kw):
+    defaults = {"path_bearing": 0.0, "path_distance": 3.0, "goal_distance": 20.0}
+    return Perception(sensors(*obstacles), **{**defaults, **kw})
+
+
+def state(name, a, speed=0.0, k=0.0):
+    return State(name, a, 0.0, a, 0.0, Command(speed, k))
+
+
+def test_activity_is_stimulation_times_one_minus_inhibition():
+    follow = FollowPath(V)
+    p = perceive()
+    assert follow.evaluate(p, 0.0).a == 1.0
+    half = follow.evaluate(p, 0.5)
+    assert half.s == 1.0 and half.i == 0.5 and half.a == 0.5
+    silent = follow.evaluate(p, 1.0)
+    assert silent.a == 0.0 and silent.u == Command()  # inhibition silences the output
+
+
+def test_weighted_fusion_averages_by_activity():
+    a, u = weighted_fusion([state("a", 0.25, 2.0, 0.4), state("b", 0.75, 1.0, 0.0)])
+    assert a == 0.75
+    assert u.speed == pytest.approx(1.25) and u.curvature == pytest.approx(0.1)
+    assert weighted_fusion([state("a", 0.0, 2.0)]) == (0.0, Command())
+
+
+def test_maximum_fusion_takes_the_most_active():
+    a, u = maximum_fusion([state("a", 0.3, 2.0), state("b", 0.6, 0.5, 0.2)])
+    assert a == 0.6 and u == Command(0.5, 0.2)
+
+
+def test_safety_fusion_lets_the_smallest_allowed_speed_win():
+    v = V.max_speed
+    limits = [state("slow", 1.0, 1.0), state("creep", 1.0, V.creep_speed), state("off", 0.0, 0.0)]
+    assert min_speed_fusion(limits, v) == pytest.approx(V.creep_speed)
+    assert min_speed_fusion([state("slow", 0.5, 1.0)], v) == pytest.approx(v - 0.5 * (v - 1.0))
+    assert min_speed_fusion([], v) == v
+
+
+def test_obstacle_points_come_back_where_they_were():
+    pts = obstacle_points(sensors((4.0, 0.0, 3, 1.0)), True, V)
+    assert len(pts) and np.min(np.hypot(pts[:, 0] - 4.1, pts[:, 1])) < 0.25
+
+
+def test_follow_path_steers_towards_the_path_and_stops_at_the_goal():
+    follow = FollowPath(V)
+    left = follow.evaluate(perceive(path_bearing=0.3))
+    assert left.u.curvature > 0 and left.u.speed <= V.max_speed
+    assert follow.evaluate(perceive(goal_distance=1.0)).a == 0.0
+
+
+def test_slow_down_for_vegetation_ahead_only():
+    slow = SlowDown(V)
+    near = slow.evaluate(perceive((1.5, 0.0, 1, 0.3)))
+    assert near.a == 1.0 and near.u.speed == ControlParams().slow_speed
+    assert slow.evaluate(perceive((2.5, 4.0, 1, 0.3))).a == 0.0  # off the corridor
+    assert slow.evaluate(perceive()).a == 0.0
+
+
+def test_tactile_creep_for_a_solid_rated_half_or_more_close_ahead():
+    creep = TactileCreep(V)
+    assert creep.evaluate(perceive((1.0, 0.0, 2, 0.7))).a == 1.0
+    assert creep.evaluate(perceive((1.0, 0.0, 2, 0.7))).u.speed == V.creep_speed
+    assert creep.evaluate(perceive((1.0, 0.0, 1, 0.3))).a == 0.0  # rated < 0.5: slow only
+    assert creep.evaluate(perceive((5.0, 0.0, 2, 0.7))).a == 0.0  # still far
+
+
+def test_evade_turns_away_from_a_critical_obstacle_and_stop_holds_when_too_close():
+    evade, stop = EvadeCritical(V), StopCritical(V)
+    ahead = perceive((2.8, 0.2, 3, 1.0))  # blocked within evade_free: steer around it
+    st = evade.evaluate(ahead)
+    assert st.a > 0.5 and abs(st.u.curvature) + abs(st.u.crab) > 0.0
+    assert stop.evaluate(ahead).a == 0.0
+    assert 0.0 < evade.evaluate(perceive((5.5, 0.0, 3, 1.0))).a < st.a  # farther: less active
+    evade = EvadeCritical(V)
+    right = evade.evaluate(perceive((2.8, 0.6, 3, 1.0), (2.8, 1.0, 3, 1.0)))
+    assert right.u.curvature < 0 or right.u.crab < 0  # the obstacle is on the left: go right
+    assert stop.evaluate(perceive((0.6, 0.0, 3, 1.0))).a == 1.0
+    assert evade.evaluate(perceive()).a == 0.0
+
+
+class _Bumper:
+    def __init__(self, rigid):
+        self.rigid, self.deflection, self.point = rigid, 0.08 if rigid else 0.0, (1.0, 0.0)
+
+
+def test_back_off_on_a_rigid_contact_inhibits_the_rest_and_asks_for_a_mark():
+    net = Network(V)
+    d = net.step(perceive(bumper=_Bumper(True), speed=0.05, t=0.0))
+    assert d.mode == "back_off" and d.command.speed < 0
+    assert d.mark == (1.0, 0.0)
+    assert d.states["follow_path"].a == 0.0 and d.states["evade_critical"].a == 0.0
+    assert net.back.contacts == 1 and net.back.backoffs == 1
+    d = net.step(perceive(bumper=_Bumper(True), speed=-0.4, t=0.1))
+    assert d.mark is None and net.back.contacts == 1  # one contact, one mark
+    # backs off backoff_distance, then follows again
+    t, speed = 0.1, -0.4
+    while net.back.remaining > 0 and t < 20:
+        t += 0.1
+        d = net.step(perceive(bumper=_Bumper(False), speed=speed, t=t))
+    assert net.back.remaining == 0
+    assert t == pytest.approx(0.1 + ControlParams().backoff_distance / 0.4, abs=0.25)
+    assert net.step(perceive(speed=0.0, t=t + 0.1)).mode in ("follow", "slow")
+
+
+def test_back_off_after_a_stall_before_a_critical_obstacle():
+    net = Network(V)
+    blocked = [(0.6, 0.0, 3, 1.0)]
+    t = 0.0
+    modes = []
+    while t < ControlParams().stall_time + 0.5:
+        modes.append(net.step(perceive(*blocked, t=t)).mode)
+        t += 0.1
+    assert modes[0] == "stop" and modes[-1] == "back_off"
+
+
+def test_back_off_does_not_reverse_into_a_critical_obstacle():
+    back = BackOff(V)
+    back.remaining = 1.0
+    behind = perceive((V.front_x - V.length - 0.2, 0.0, 3, 1.0))
+    assert back.evaluate(behind).a == 0.0
+
+
+def test_an_empty_world_drives_at_top_speed():
+    d = Network(V).step(perceive())
+    assert d.mode == "follow" and d.command.speed == pytest.approx(V.max_speed)
+    assert math.isclose(d.allowed, V.max_speed)
