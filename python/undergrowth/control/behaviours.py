@@ -162,16 +162,37 @@ def corridor(points: np.ndarray, curvature: Any, half_width: float, front_x: flo
     return along, lateral
 
 
-def clearance(points: np.ndarray, curvature: Any, half_width: float, front_x: float) -> Any:
+def clearance(
+    points: np.ndarray, curvature: Any, half_width: float, front_x: float, body: Any = None
+) -> Any:
     """[m] free distance ahead of the bumper along the arc (inf if nothing blocks it); an
-    array of curvatures gives an array."""
+    array of curvatures gives an array. body: (rear_x, half width, margin) [m] of the
+    footprint: a turn towards an obstacle beside the body closer than margin is blocked (0),
+    as the body's side would sweep into it."""
     many = np.ndim(curvature) > 0
     if len(points) == 0:
         return np.full(np.shape(curvature), np.inf) if many else math.inf
-    along, lateral = corridor(points, np.atleast_1d(curvature), half_width, front_x)
+    ks = np.atleast_1d(curvature)
+    along, lateral = corridor(points, ks, half_width, front_x)
     block = (lateral <= half_width) & (along > -front_x)
     free = np.where(block, np.maximum(along, 0.0), np.inf).min(axis=1)
+    if body is not None:
+        rear_x, hw, margin = body
+        x, y = points[:, 0], points[:, 1]
+        beside = (x >= rear_x) & (x <= front_x) & (np.abs(y) - hw < margin)
+        for side in (1.0, -1.0):
+            if np.any(beside & (np.sign(y) == side)):
+                free = np.where(np.sign(ks) * (np.abs(ks) > 0.05) == side, 0.0, free)
     return free if many else float(free[0])
+
+
+def _arc_end(curvature: np.ndarray, crab: np.ndarray, length: np.ndarray):
+    """Vehicle-frame end points of arcs (or crab lines) of the given lengths from the origin."""
+    k = np.where(np.abs(curvature) < 1e-6, 1e-6, curvature)
+    a = k * length
+    x = np.where(crab != 0.0, length * np.cos(crab), np.sin(a) / k)
+    y = np.where(crab != 0.0, length * np.sin(crab), (1.0 - np.cos(a)) / k)
+    return x, y
 
 
 def crab_clearance(points: np.ndarray, crab: Any, half_width: float, front_x: float) -> Any:
@@ -204,6 +225,12 @@ class Behaviour:
     def __init__(self, vehicle: Any, params: ControlParams | None = None) -> None:
         self.vehicle = vehicle  # ug.Config().vehicle: sizes and speeds
         self.p = params if params is not None else ControlParams()
+
+    @property
+    def body(self) -> tuple[float, float, float]:
+        """(rear x, half width, side margin) [m] of the footprint for turning checks."""
+        v = self.vehicle
+        return v.front_x - v.length, 0.5 * v.width, self.p.side_margin
 
     @property
     def half_width(self) -> float:
@@ -316,7 +343,7 @@ class EvadeCritical(Behaviour):
         pts = p.points(True, self.vehicle)
         k = 2.0 * math.sin(p.path_bearing) / max(p.path_distance, 1e-3)
         return min(
-            clearance(pts, k, self.half_width, self.vehicle.front_x),
+            clearance(pts, k, self.half_width, self.vehicle.front_x, self.body),
             path_clearance(pts, p.curvature, p.crab, self.half_width, self.vehicle.front_x),
         )
 
@@ -341,13 +368,21 @@ class EvadeCritical(Behaviour):
         wider = np.full(len(curv), need)
         squeeze = False
         for level, hw in enumerate(hws):
-            free = np.concatenate([clearance(pts, curv[:nb], hw, fx),
+            body = self.body if level < len(hws) - 1 else None  # squeezing: sides brush
+            free = np.concatenate([clearance(pts, curv[:nb], hw, fx, body),
                                    crab_clearance(pts, self.crabs, hw, fx)])  # fmt: skip
             squeeze = level == len(hws) - 1
             if np.any(free >= need):
                 break
             wider = free
-        cost = np.abs(heading - p.path_bearing) + 0.15 * (crab != 0.0)
+        # progress: how near the end of each candidate's free stretch comes to the path's
+        # look-ahead point (so it rounds an obstacle's end and comes back to the path)
+        run = np.minimum(free, 2.0 * need)
+        ex, ey = _arc_end(curv, crab, run)
+        tx = p.path_distance * math.cos(p.path_bearing)
+        ty = p.path_distance * math.sin(p.path_bearing)
+        cost = np.hypot(ex - tx, ey - ty) / look + 0.3 * np.abs(heading - p.path_bearing)
+        cost = cost + 0.15 * (crab != 0.0)
         cost = cost + 0.5 * (need - np.minimum(wider, need)) / need  # keep clear where it can
         side = np.sign(heading)
         if self.side != 0:

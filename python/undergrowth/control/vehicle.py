@@ -52,6 +52,7 @@ class ControlParams:
     corridor_margin: float = 0.2  # [m] lateral margin of the swept corridor on each side
     # [m] margin where nothing wider is free (squeezing, at creep speed): negative accepts
     # obstacle fields (0.2 m) whose centre lies up to a field inside the footprint's edge
+    side_margin: float = 0.25  # [m] no turning towards a critical obstacle this close beside
     squeeze_margin: float = -0.2
     squeeze_speed: float = 0.8  # [m/s] through such a gap (not creeping: a slow pass lets
     # the map pile up false critical fields in bushes, see docs/control.md)
