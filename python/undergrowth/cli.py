@@ -357,8 +357,20 @@ def sim_eval_command(
     from undergrowth.control.evaluate import sim_eval
 
     names = tuple(s.strip() for s in systems.split(",") if s.strip())
+    partial = None if json_out is None else json_out.with_name(json_out.name + ".partial.jsonl")
+
+    def done(row: dict) -> None:  # progress, and a record that survives an interrupted run
+        log.info("%s", row)
+        if partial is not None:
+            with partial.open("a", encoding="utf-8") as f:
+                f.write(json.dumps(row) + "\n")
+
+    if partial is not None:
+        partial.parent.mkdir(parents=True, exist_ok=True)
+        partial.unlink(missing_ok=True)
     try:
-        rep = sim_eval(courses, seed, sensor, names, max_time, workers or os.cpu_count() or 1)
+        rep = sim_eval(courses, seed, sensor, names, max_time, workers or os.cpu_count() or 1,
+                       on_result=done)  # fmt: skip
     except ValueError as e:
         _fail(str(e))
     table = Table(title=f"undergrowth sim-eval: {courses} random courses, seed {seed}, {sensor}")
@@ -373,6 +385,7 @@ def sim_eval_command(
     console.print(table)
     if json_out is not None:
         atomic_write_text(json_out, json.dumps(rep, indent=2) + "\n")
+        partial.unlink(missing_ok=True)
         console.print(f"wrote {json_out}")
 
 

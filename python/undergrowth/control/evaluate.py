@@ -9,6 +9,7 @@ success when the robot reaches the goal (40 m along a trail) with no collision.
 from __future__ import annotations
 
 import logging
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -40,6 +41,26 @@ def run_course(task: tuple[str, int, float, str, float]) -> dict[str, Any]:
     out = res.summary()
     out.update({"course_seed": seed, "difficulty": difficulty})
     return out
+
+
+def _streamed(tasks: list, workers: int, on_result: Callable) -> list[dict[str, Any]]:
+    if workers <= 1:
+        rows = []
+        for t in tasks:
+            rows.append(run_course(t))
+            on_result(rows[-1])
+        return rows
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    ctx = multiprocessing.get_context("spawn")
+    out: list[dict[str, Any] | None] = [None] * len(tasks)
+    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+        futures = {pool.submit(run_course, t): k for k, t in enumerate(tasks)}
+        for f in as_completed(futures):
+            out[futures[f]] = f.result()
+            on_result(out[futures[f]])
+    return [r for r in out if r is not None]
 
 
 def summarise(rows: list[dict[str, Any]]) -> dict[str, dict[str, Any]]:
@@ -75,9 +96,11 @@ def sim_eval(
     systems: tuple[str, ...] = SYSTEMS,
     max_time: float = 240.0,
     workers: int = 1,
+    on_result: Callable[[dict[str, Any]], None] | None = None,
 ) -> dict[str, Any]:
     """Drives every system over every course; returns {"courses": per-course rows,
-    "summary": per-system figures, "settings": ...}."""
+    "summary": per-system figures, "settings": ...}. on_result(row) is called as each drive
+    ends (in completion order; the returned rows keep the task order)."""
     unknown = [s for s in systems if s not in SYSTEMS]
     if unknown:
         raise ValueError(f"unknown system '{unknown[0]}'; choose from {', '.join(SYSTEMS)}")
@@ -85,7 +108,10 @@ def sim_eval(
 
     sim.sensor(sensor)  # unknown names fail here, before any process starts
     tasks = [(s, cs, d, sensor, max_time) for cs, d in courses_of(courses, seed) for s in systems]
-    rows = map_tasks(run_course, tasks, workers=workers)
+    if on_result is None:
+        rows = map_tasks(run_course, tasks, workers=workers)
+    else:
+        rows = _streamed(tasks, workers, on_result)
     return {
         "settings": {
             "courses": courses,
