@@ -345,7 +345,7 @@ def sim_eval_command(
     sensor: str = typer.Option("ravon_lms291_pan", "--sensor", help="Simulated sensor model."),
     json_out: Path | None = typer.Option(None, "--json", help="Write per-course results here."),
     systems: str = typer.Option("ours,naive,ground_only", "--systems", help="Comma-separated."),
-    max_time: float = typer.Option(240.0, "--max-time", help="[s] simulated time per course."),
+    max_time: float = typer.Option(120.0, "--max-time", help="[s] simulated time per course."),
     workers: int = typer.Option(0, "--workers", "-w", help="Processes (0: one per CPU)."),
 ) -> None:
     """Closed-loop drives over random courses of mixed difficulty: our system against a naive

@@ -94,7 +94,7 @@ def sim_eval(
     seed: int = 0,
     sensor: str = "ravon_lms291_pan",
     systems: tuple[str, ...] = SYSTEMS,
-    max_time: float = 240.0,
+    max_time: float = 120.0,
     workers: int = 1,
     on_result: Callable[[dict[str, Any]], None] | None = None,
 ) -> dict[str, Any]:
