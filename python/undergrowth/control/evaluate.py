@@ -2,8 +2,10 @@
 baselines driven by the same behaviours (see ``perception.py``).
 
 Course i of ``sim_eval(courses=N, seed=S)`` is ``sim.load_scenario("random", seed=S * 1000 + i,
-difficulty=d_i)`` with d_i spread evenly over [0.1, 0.9] (mixed difficulty). A course is a
-success when the robot reaches the goal (40 m along a trail) with no collision.
+difficulty=d_i)`` with d_i spread evenly over [0.1, 0.9] (mixed difficulty); where
+``random_spec`` makes an invalid world (an object off the terrain) the course takes seed +
+100000 instead, the same for every system. A course is a success when the robot reaches the
+goal (40 m along a trail) with no collision.
 """
 
 from __future__ import annotations
@@ -18,6 +20,8 @@ from undergrowth.control.perception import SYSTEMS
 from undergrowth.parallel import map_tasks
 
 __all__ = ["courses_of", "run_course", "sim_eval", "summarise"]
+
+_RETRY = 100000  # a course whose random world is invalid takes seed + _RETRY (then again)
 
 log = logging.getLogger("undergrowth.control")
 
@@ -36,10 +40,18 @@ def run_course(task: tuple[str, int, float, str, float]) -> dict[str, Any]:
     from undergrowth.control.loop import drive
 
     system, seed, difficulty, sensor, max_time = task
-    world = sim.load_scenario("random", seed=seed, difficulty=difficulty)
-    res = drive(world, sensor=sensor, max_time=max_time, system=system, seed=seed)
+    world, used = None, seed
+    for used in (seed + k * _RETRY for k in range(5)):  # the same for every system
+        try:
+            world = sim.load_scenario("random", seed=used, difficulty=difficulty)
+            break
+        except sim.ScenarioError as e:  # random_spec placed something off the terrain
+            log.warning("course seed %d: %s; trying seed %d", used, e, used + _RETRY)
+    if world is None:
+        raise ValueError(f"course seed {seed}: no valid random world in 5 tries")
+    res = drive(world, sensor=sensor, max_time=max_time, system=system, seed=used)
     out = res.summary()
-    out.update({"course_seed": seed, "difficulty": difficulty})
+    out.update({"course_seed": seed, "world_seed": used, "difficulty": difficulty})
     return out
 
 
