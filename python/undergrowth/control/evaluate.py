@@ -69,9 +69,13 @@ def _streamed(tasks: list, workers: int, on_result: Callable) -> list[dict[str, 
     out: list[dict[str, Any] | None] = [None] * len(tasks)
     with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
         futures = {pool.submit(run_course, t): k for k, t in enumerate(tasks)}
-        for f in as_completed(futures):
-            out[futures[f]] = f.result()
-            on_result(out[futures[f]])
+        try:
+            for f in as_completed(futures):
+                out[futures[f]] = f.result()
+                on_result(out[futures[f]])
+        except BaseException:
+            pool.shutdown(wait=False, cancel_futures=True)  # do not drive the rest for nothing
+            raise
     return [r for r in out if r is not None]
 
 
