@@ -1,0 +1,141 @@
+"""``undergrowth sim-eval``: closed-loop drives over random courses for our system and two
+baselines driven by the same behaviours (see ``perception.py``).
+
+Course i of ``sim_eval(courses=N, seed=S)`` is ``sim.load_scenario("random", seed=S * 1000 + i,
+difficulty=d_i)`` with d_i spread evenly over [0.1, 0.9] (mixed difficulty); where
+``random_spec`` makes an invalid world (an object off the terrain) the course takes seed +
+100000 instead, the same for every system. A course is a success when the robot reaches the
+goal (40 m along a trail) with no collision.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from undergrowth.control.perception import SYSTEMS
+from undergrowth.parallel import map_tasks
+
+__all__ = ["courses_of", "run_course", "sim_eval", "summarise"]
+
+_RETRY = 100000  # a course whose random world is invalid takes seed + _RETRY (then again)
+
+log = logging.getLogger("undergrowth.control")
+
+
+def courses_of(n: int, seed: int) -> list[tuple[int, float]]:
+    """(scenario seed, difficulty) of each of n courses."""
+    if n < 1:
+        raise ValueError(f"courses: need at least 1, got {n}")
+    diffs = np.linspace(0.1, 0.9, n) if n > 1 else np.array([0.5])
+    return [(seed * 1000 + i, round(float(d), 3)) for i, d in enumerate(diffs)]
+
+
+def run_course(task: tuple[str, int, float, str, float]) -> dict[str, Any]:
+    """One drive: (system, scenario seed, difficulty, sensor, max_time) -> its summary."""
+    from undergrowth import sim
+    from undergrowth.control.loop import drive
+
+    system, seed, difficulty, sensor, max_time = task
+    world, used = None, seed
+    for used in (seed + k * _RETRY for k in range(5)):  # the same for every system
+        try:
+            world = sim.load_scenario("random", seed=used, difficulty=difficulty)
+            break
+        except sim.ScenarioError as e:  # random_spec placed something off the terrain
+            log.warning("course seed %d: %s; trying seed %d", used, e, used + _RETRY)
+    if world is None:
+        raise ValueError(f"course seed {seed}: no valid random world in 5 tries")
+    res = drive(world, sensor=sensor, max_time=max_time, system=system, seed=used)
+    out = res.summary()
+    out.update({"course_seed": seed, "world_seed": used, "difficulty": difficulty})
+    return out
+
+
+def _streamed(tasks: list, workers: int, on_result: Callable) -> list[dict[str, Any]]:
+    if workers <= 1:
+        rows = []
+        for t in tasks:
+            rows.append(run_course(t))
+            on_result(rows[-1])
+        return rows
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    ctx = multiprocessing.get_context("spawn")
+    out: list[dict[str, Any] | None] = [None] * len(tasks)
+    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+        futures = {pool.submit(run_course, t): k for k, t in enumerate(tasks)}
+        try:
+            for f in as_completed(futures):
+                out[futures[f]] = f.result()
+                on_result(out[futures[f]])
+        except BaseException:
+            pool.shutdown(wait=False, cancel_futures=True)  # do not drive the rest for nothing
+            raise
+    return [r for r in out if r is not None]
+
+
+def summarise(rows: list[dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    """Per system: courses, success rate, reached rate, collisions (total and courses with
+    one), stalls, mean time and mean speed over the courses reached."""
+    out = {}
+    for system in dict.fromkeys(r["system"] for r in rows):
+        mine = [r for r in rows if r["system"] == system]
+        reached = [r for r in mine if r["reached"]]
+        out[system] = {
+            "courses": len(mine),
+            "success_rate": round(sum(r["success"] for r in mine) / len(mine), 3),
+            "reached_rate": round(len(reached) / len(mine), 3),
+            "collisions": int(sum(r["collisions"] for r in mine)),
+            "courses_with_collision": int(sum(r["collisions"] > 0 for r in mine)),
+            "stalled": int(sum(r["ended"] == "stalled" for r in mine)),
+            "mean_time_s": round(float(np.mean([r["time_s"] for r in reached])), 1)
+            if reached
+            else None,
+            "mean_speed_mps": round(float(np.mean([r["mean_speed_mps"] for r in reached])), 3)
+            if reached
+            else None,
+            "tactile_contacts": int(sum(r["tactile_contacts"] for r in mine)),
+            "back_offs": int(sum(r["back_offs"] for r in mine)),
+        }
+    return out
+
+
+def sim_eval(
+    courses: int,
+    seed: int = 0,
+    sensor: str = "ravon_lms291_pan",
+    systems: tuple[str, ...] = SYSTEMS,
+    max_time: float = 120.0,
+    workers: int = 1,
+    on_result: Callable[[dict[str, Any]], None] | None = None,
+) -> dict[str, Any]:
+    """Drives every system over every course; returns {"courses": per-course rows,
+    "summary": per-system figures, "settings": ...}. on_result(row) is called as each drive
+    ends (in completion order; the returned rows keep the task order)."""
+    unknown = [s for s in systems if s not in SYSTEMS]
+    if unknown:
+        raise ValueError(f"unknown system '{unknown[0]}'; choose from {', '.join(SYSTEMS)}")
+    from undergrowth import sim
+
+    sim.sensor(sensor)  # unknown names fail here, before any process starts
+    tasks = [(s, cs, d, sensor, max_time) for cs, d in courses_of(courses, seed) for s in systems]
+    if on_result is None:
+        rows = map_tasks(run_course, tasks, workers=workers)
+    else:
+        rows = _streamed(tasks, workers, on_result)
+    return {
+        "settings": {
+            "courses": courses,
+            "seed": seed,
+            "sensor": sensor,
+            "max_time_s": max_time,
+            "systems": list(systems),
+        },  # fmt: skip
+        "summary": summarise(rows),
+        "courses": rows,
+    }
