@@ -93,6 +93,14 @@ def test_follow_path_steers_towards_the_path_and_stops_at_the_goal():
     assert follow.evaluate(perceive(goal_distance=1.0)).a == 0.0
 
 
+def test_follow_path_turns_hardest_towards_a_point_behind():
+    # Pure pursuit's sin(bearing) vanishes for a point behind: held at its largest instead, so
+    # a robot that has passed its goal turns back rather than driving away.
+    follow = FollowPath(V)
+    k = [follow.evaluate(perceive(path_bearing=b)).u.curvature for b in (1.0, 2.0, 3.1, -3.1)]
+    assert 0 < k[0] < k[1] == k[2] and k[3] == -k[2]
+
+
 def test_slow_down_for_vegetation_ahead_only():
     slow = SlowDown(V)
     near = slow.evaluate(perceive((1.5, 0.0, 1, 0.3)))

@@ -263,7 +263,10 @@ class FollowPath(Behaviour):
 
     def output(self, p: Perception) -> Command:
         b = p.path_bearing
-        k = 2.0 * math.sin(b) / max(p.path_distance, 1e-3)
+        # Pure pursuit's 2 sin(b) / d, held at its largest once the point lies behind: there
+        # sin(b) falls back to 0 and a point straight behind would be driven away from.
+        lateral = math.sin(b) if abs(b) <= 0.5 * math.pi else math.copysign(1.0, b)
+        k = 2.0 * lateral / max(p.path_distance, 1e-3)
         turn = max(0.2, math.cos(b))  # slower while facing away from the path
         return Command(self.vehicle.max_speed * turn, k)
 
