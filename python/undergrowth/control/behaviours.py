@@ -24,6 +24,7 @@ Fusion (see :func:`weighted_fusion`, :func:`maximum_fusion`, :func:`min_speed_fu
 from __future__ import annotations
 
 import math
+from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -216,7 +217,7 @@ def path_clearance(points: np.ndarray, curvature: float, crab: float, hw: float,
     return clearance(points, curvature, hw, fx)
 
 
-class Behaviour:
+class Behaviour(ABC):
     """Base: override ``stimulation``, ``output`` and optionally ``target_rating``."""
 
     name = "behaviour"
@@ -236,11 +237,11 @@ class Behaviour:
     def half_width(self) -> float:
         return 0.5 * self.vehicle.width + self.p.corridor_margin
 
-    def stimulation(self, p: Perception) -> float:
-        raise NotImplementedError
+    @abstractmethod
+    def stimulation(self, p: Perception) -> float: ...
 
-    def output(self, p: Perception) -> Command:
-        raise NotImplementedError
+    @abstractmethod
+    def output(self, p: Perception) -> Command: ...
 
     def target_rating(self, p: Perception) -> float:
         return self.stimulation(p)

@@ -17,6 +17,7 @@ rules as the C++ virtual sensors (``cpp/undergrowth/sensors/sector_map.cpp``).
 from __future__ import annotations
 
 import math
+from abc import ABC, abstractmethod
 from typing import Any
 
 import numpy as np
@@ -120,7 +121,7 @@ def _sector_map(r, critical, n, extra, k, dist, rating, types) -> SectorMap:
     )  # fmt: skip
 
 
-class _Baseline:
+class _Baseline(ABC):
     """Refreshes its sector maps every `every` cycles around the last pose."""
 
     every = 5
@@ -134,8 +135,9 @@ class _Baseline:
         self._pose = np.eye(4)
         self._marks: list[tuple[float, float, float]] = []
 
+    @abstractmethod
     def _obstacles(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        raise NotImplementedError
+        """World (x, y), type and rating of the obstacle cells the baseline sees."""
 
     def _refresh(self) -> None:
         xy, types, ratings = self._obstacles()
