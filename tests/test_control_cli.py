@@ -33,6 +33,25 @@ def test_sim_eval_rejects_unknown_systems_and_sensors(tmp_path):
     assert r.exit_code == 2 and "kinect" in r.output
 
 
+def test_sim_eval_takes_control_parameters_and_the_truth_system(tmp_path):
+    out = tmp_path / "eval.json"
+    r = runner.invoke(app, ["sim-eval", "--courses", "1", "--seed", "2", "--systems", "truth",
+                            "--max-time", "3", "--workers", "1", "--param", "replan_period=0.5",
+                            "-p", "squeeze_margin=0.1", "--json", str(out)])  # fmt: skip
+    assert r.exit_code == 0, r.output
+    rep = json.loads(out.read_text())
+    assert rep["settings"]["control_params"] == {"replan_period": "0.5", "squeeze_margin": "0.1"}
+    assert [c["system"] for c in rep["courses"]] == ["truth"]
+    assert rep["courses"][0]["time_s"] <= 3.0
+
+
+def test_sim_eval_rejects_bad_control_parameters_before_driving():
+    for bad, word in (("nope=1", "nope"), ("replan_period", "NAME=VALUE"),
+                      ("lookahead=fast", "lookahead"), ("lookahead=nan", "lookahead")):  # fmt: skip
+        r = runner.invoke(app, ["sim-eval", "--courses", "1", "--param", bad])
+        assert r.exit_code == 2 and word in r.output, (bad, r.output)
+
+
 def test_demo_closed_loop_writes_fig_11_12_and_the_drive_table(tmp_path):
     from undergrowth.demo import forest_trail_drive
 

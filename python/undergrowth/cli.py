@@ -351,9 +351,17 @@ def sim_eval_command(
     systems: str = typer.Option("ours,naive,ground_only", "--systems", help="Comma-separated."),
     max_time: float = typer.Option(120.0, "--max-time", help="[s] simulated time per course."),
     workers: int = typer.Option(0, "--workers", "-w", help="Processes (0: one per CPU)."),
+    param: list[str] = typer.Option(
+        [],
+        "--param",
+        "-p",
+        help="NAME=VALUE: a control.ControlParams field, e.g. replan_period=1 (the route); "
+        "repeatable.",
+    ),  # fmt: skip
 ) -> None:
     """Closed-loop drives over random courses of mixed difficulty: our system against a naive
-    height-threshold grid and a ground-only map, all driven by the same behaviours."""
+    height-threshold grid and a ground-only map, all driven by the same behaviours (add
+    'truth' to --systems for the upper bound: the simulator's own map)."""
     import json
     import os
 
@@ -361,6 +369,12 @@ def sim_eval_command(
     from undergrowth.control.evaluate import sim_eval
 
     names = tuple(s.strip() for s in systems.split(",") if s.strip())
+    overrides = {}
+    for item in param:
+        name, eq, value = item.partition("=")
+        if not eq or not name.strip():
+            _fail(f"--param: need NAME=VALUE, got '{item}'")
+        overrides[name.strip()] = value.strip()
     partial = None if json_out is None else json_out.with_name(json_out.name + ".partial.jsonl")
 
     def done(row: dict) -> None:  # progress, and a record that survives an interrupted run
@@ -374,7 +388,7 @@ def sim_eval_command(
         partial.unlink(missing_ok=True)
     try:
         rep = sim_eval(courses, seed, sensor, names, max_time, workers or os.cpu_count() or 1,
-                       on_result=done)  # fmt: skip
+                       on_result=done, params=overrides)  # fmt: skip
     except ValueError as e:
         _fail(str(e))
     table = Table(title=f"undergrowth sim-eval: {courses} random courses, seed {seed}, {sensor}")

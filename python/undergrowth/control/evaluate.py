@@ -1,5 +1,7 @@
 """``undergrowth sim-eval``: closed-loop drives over random courses for our system and two
-baselines driven by the same behaviours (see ``perception.py``).
+baselines driven by the same behaviours (see ``perception.py``), and optionally the truth
+upper bound (``truth``: the simulator's own map, so a course it fails is the behaviours' or the
+course's failure).
 
 Course i of ``sim_eval(courses=N, seed=S)`` is ``sim.load_scenario("random", seed=S * 1000 + i,
 difficulty=d_i)`` with d_i spread evenly over [0.1, 0.9] (mixed difficulty); where
@@ -19,7 +21,7 @@ import numpy as np
 from undergrowth.control.perception import SYSTEMS
 from undergrowth.parallel import map_tasks
 
-__all__ = ["courses_of", "run_course", "sim_eval", "summarise"]
+__all__ = ["control_params", "courses_of", "run_course", "sim_eval", "summarise"]
 
 _RETRY = 100000  # a course whose random world is invalid takes seed + _RETRY (then again)
 
@@ -34,12 +36,36 @@ def courses_of(n: int, seed: int) -> list[tuple[int, float]]:
     return [(seed * 1000 + i, round(float(d), 3)) for i, d in enumerate(diffs)]
 
 
-def run_course(task: tuple[str, int, float, str, float]) -> dict[str, Any]:
-    """One drive: (system, scenario seed, difficulty, sensor, max_time) -> its summary."""
+def control_params(overrides: dict[str, Any] | None) -> Any:
+    """ControlParams with overrides {name: value}; an unknown name or a value of the wrong
+    kind raises ValueError naming it."""
+    import dataclasses
+
+    from undergrowth.control.vehicle import ControlParams
+
+    fields = {f.name: f for f in dataclasses.fields(ControlParams)}
+    out = {}
+    for name, value in (overrides or {}).items():
+        if name not in fields:
+            known = ", ".join(fields)
+            raise ValueError(f"control parameter '{name}': unknown; choose from {known}")
+        try:
+            out[name] = float(value)
+        except (TypeError, ValueError):
+            raise ValueError(f"control parameter '{name}': need a number, got {value!r}") from None
+        if not np.isfinite(out[name]):
+            raise ValueError(f"control parameter '{name}': need a finite number, got {value!r}")
+    return ControlParams(**out)
+
+
+def run_course(task: tuple) -> dict[str, Any]:
+    """One drive: (system, scenario seed, difficulty, sensor, max_time[, params overrides])
+    -> its summary."""
     from undergrowth import sim
     from undergrowth.control.loop import drive
 
-    system, seed, difficulty, sensor, max_time = task
+    system, seed, difficulty, sensor, max_time = task[:5]
+    params = control_params(task[5] if len(task) > 5 else None)
     world, used = None, seed
     for used in (seed + k * _RETRY for k in range(5)):  # the same for every system
         try:
@@ -49,7 +75,7 @@ def run_course(task: tuple[str, int, float, str, float]) -> dict[str, Any]:
             log.warning("course seed %d: %s; trying seed %d", used, e, used + _RETRY)
     if world is None:
         raise ValueError(f"course seed {seed}: no valid random world in 5 tries")
-    res = drive(world, sensor=sensor, max_time=max_time, system=system, seed=used)
+    res = drive(world, sensor=sensor, max_time=max_time, system=system, seed=used, params=params)
     out = res.summary()
     out.update({"course_seed": seed, "world_seed": used, "difficulty": difficulty})
     return out
@@ -113,6 +139,7 @@ def sim_eval(
     max_time: float = 120.0,
     workers: int = 1,
     on_result: Callable[[dict[str, Any]], None] | None = None,
+    params: dict[str, float] | None = None,
 ) -> dict[str, Any]:
     """Drives every system over every course; returns {"courses": per-course rows,
     "summary": per-system figures, "settings": ...}. on_result(row) is called as each drive
@@ -123,7 +150,10 @@ def sim_eval(
     from undergrowth import sim
 
     sim.sensor(sensor)  # unknown names fail here, before any process starts
-    tasks = [(s, cs, d, sensor, max_time) for cs, d in courses_of(courses, seed) for s in systems]
+    control_params(params)  # and bad control parameters
+    over = dict(params or {})
+    tasks = [(s, cs, d, sensor, max_time, over) for cs, d in courses_of(courses, seed)
+             for s in systems]  # fmt: skip
     if on_result is None:
         rows = map_tasks(run_course, tasks, workers=workers)
     else:
@@ -135,6 +165,7 @@ def sim_eval(
             "sensor": sensor,
             "max_time_s": max_time,
             "systems": list(systems),
+            "control_params": over,
         },  # fmt: skip
         "summary": summarise(rows),
         "courses": rows,

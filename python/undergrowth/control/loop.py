@@ -26,7 +26,7 @@ from undergrowth.control.network import Network
 from undergrowth.control.perception import make_perception
 from undergrowth.control.vehicle import ControlParams, Vehicle, VehicleState
 
-__all__ = ["DriveResult", "PathSensor", "drive"]
+__all__ = ["DriveResult", "PathSensor", "Router", "drive"]
 
 log = logging.getLogger("undergrowth.control")
 
@@ -134,6 +134,49 @@ class PathSensor:
         return bearing, max(math.hypot(dx, dy), 0.5), math.hypot(goal[0] - x, goal[1] - y)
 
 
+class Router:
+    """The navigation layer: every replan_period [s] a route (``planner.plan``) from the robot
+    to the trail point route_horizon [m] ahead over the perception's critical cells; reads
+    like a PathSensor (bearing, distance of the route's look-ahead point). Without a route
+    that reaches the target (boxed in, or the way ahead closed by critical cells, which in
+    bushes may be false), the trail's: the behaviours then feel their way along it.
+    fence: (x0, x1, y0, y1) [m] of the operating area (a geofence; the simulator's terrain):
+    the route stays inside."""
+
+    def __init__(self, params: ControlParams, trail: PathSensor,
+                 fence: tuple[float, float, float, float] | None = None) -> None:  # fmt: skip
+        self.p, self.trail, self.fence = params, trail, fence
+        self.route: PathSensor | None = None
+        self.last = -math.inf
+
+    def replan(self, perception: Any, x: float, y: float) -> None:
+        from undergrowth.control.planner import Grid, distance_to_polyline, plan
+
+        p = self.p
+        target = self.trail.point(self.trail.s + p.route_horizon)
+        half = p.route_horizon + 5.0
+        grid = Grid.from_points(perception.critical_xy(), (x, y), half, p.route_resolution,
+                                perception.tactile_xy(), self.fence)  # fmt: skip
+        off = distance_to_polyline(grid, self.trail.w) - p.route_corridor
+        extra = p.off_trail_cost * np.clip(off / max(p.route_corridor, 1e-3), 0.0, 1.0)
+        way = plan(grid, (x, y), (float(target[0]), float(target[1])), p.route_clearance,
+                   extra=extra)  # fmt: skip
+        reach = p.route_clearance + 2.0 * p.route_resolution
+        if way is None or len(way) < 2 or np.hypot(*(way[-1] - target)) > reach:
+            self.route = None  # no clear way to the target: the behaviours feel it out
+            return
+        way[0] = (x, y)
+        self.route = PathSensor(way, p.lookahead)
+
+    def read(self, perception: Any, st: Any, t: float) -> tuple[float, float]:
+        if t - self.last >= self.p.replan_period:
+            self.replan(perception, st.x, st.y)
+            self.last = t
+        sensor = self.route if self.route is not None else self.trail
+        bearing, dist, _ = sensor.read(st.x, st.y, st.yaw)
+        return bearing, dist
+
+
 class _Collisions:
     """Footprint against the critical cells of the truth map."""
 
@@ -203,6 +246,8 @@ def drive(
         np.vstack([waypoints, goal]) if np.hypot(*(waypoints[-1] - goal)) > 0.1 else waypoints
     )
     path = PathSensor(waypoints, p.lookahead)
+    fence = tuple(world.extent) if hasattr(world, "extent") else None
+    router = Router(p, path, fence) if p.replan_period > 0.0 else None
     bumper = Bumper(world, p.bumper_travel, p.bumper_threshold)
     collide = _Collisions(world, cfg.vehicle)
     res = DriveResult(world.name, system, s.name, goal=(float(goal[0]), float(goal[1])))
@@ -221,6 +266,8 @@ def drive(
         perception.update(scan, pose, mount, column, t)
         reading = bumper.query(pose)
         bearing, dist, to_goal = path.read(st.x, st.y, st.yaw)
+        if router is not None:
+            bearing, dist = router.read(perception, st, t)
         per = Perception(perception.sensors, reading, bearing, dist, to_goal, st.u,
                          vehicle.curvature(), t, vehicle.crab())  # fmt: skip
         decision = network.step(per)

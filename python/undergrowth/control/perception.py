@@ -9,6 +9,8 @@ two baselines driven by the very same behaviours (for ``undergrowth sim-eval``).
     ground_only  our load-bearing surface and map, without vegetation discrimination: every
                  field holding anything above the ground (but harmless overhangs) is a
                  critical obstacle of rating 1
+    truth        the simulator's truth map within 12 m, seen through walls: no sensor, no
+                 perception error; the upper bound of what the behaviours can do on a course
 
 The baselines' sector maps are filled here, in numpy, over the same regions and with the same
 rules as the C++ virtual sensors (``cpp/undergrowth/sensors/sector_map.cpp``).
@@ -28,12 +30,13 @@ __all__ = [
     "SYSTEMS",
     "GroundOnlyPerception",
     "NaivePerception",
+    "TruthPerception",
     "OursPerception",
     "fill_sectors",
     "make_perception",
 ]
 
-SYSTEMS = ("ours", "naive", "ground_only")
+SYSTEMS = ("ours", "naive", "ground_only", "truth")
 _CRITICAL_TYPE = 3  # INSURMOUNTABLE
 
 
@@ -55,6 +58,24 @@ class OursPerception:
 
     def mark_critical(self, x: float, y: float, radius: float, t: float) -> None:
         self.pipe.mark_critical(x, y, radius, t)
+
+    def critical_xy(self) -> np.ndarray:
+        """World (x, y) [m] of the map's critical fields (for the route planner)."""
+        return _field_centres(self.pipe, self.pipe.map.layers["critical"] > 0.5)
+
+    def tactile_xy(self) -> np.ndarray:
+        """World (x, y) [m] of the fields to test with the bumper (rating >= 0.5, not
+        critical)."""
+        layers = self.pipe.map.layers
+        rating = np.nan_to_num(layers["rating"], nan=0.0)
+        return _field_centres(self.pipe, (rating >= 0.5) & ~(layers["critical"] > 0.5))
+
+
+def _field_centres(pipe: Pipeline, mask: np.ndarray) -> np.ndarray:
+    rows, cols = np.nonzero(mask)
+    x0, y0 = pipe.map.origin
+    r = pipe.map.resolution
+    return np.column_stack([x0 + (cols + 0.5) * r, y0 + (rows + 0.5) * r])
 
 
 def fill_sectors(
@@ -151,6 +172,20 @@ class _Baseline(ABC):
             self.regions, xy, types, ratings, self._pose, self.config.vehicle
         )
 
+    def critical_xy(self) -> np.ndarray:
+        """World (x, y) [m] of the critical cells the baseline sees, marks included (for the
+        route planner)."""
+        xy, types, _ = self._obstacles()
+        for mx, my, _ in self._marks:
+            xy = np.concatenate([xy, [[mx, my]]])
+            types = np.concatenate([types, [_CRITICAL_TYPE]]).astype(np.uint8)
+        return xy[np.isin(types, (3, 4, 6, 7))]
+
+    def tactile_xy(self) -> np.ndarray:
+        """World (x, y) [m] of the cells the baseline would test with the bumper."""
+        xy, types, ratings = self._obstacles()
+        return xy[(ratings >= 0.5) & ~np.isin(types, (3, 4, 6, 7))]
+
     def after_update(self, vehicle: np.ndarray) -> None:
         self._pose = vehicle
         if self._cycle % self.every == 0:
@@ -226,11 +261,34 @@ class GroundOnlyPerception(_Baseline):
     def _obstacles(self):
         obstacle = self.pipe.map.layers["obstacle"]
         solid = np.nan_to_num(obstacle, nan=0.0).astype(np.uint8)
-        rows, cols = np.nonzero((solid != 0) & (solid != 5))
-        x0, y0 = self.pipe.map.origin
-        r = self.pipe.map.resolution
-        xy = np.column_stack([x0 + (cols + 0.5) * r, y0 + (rows + 0.5) * r])
+        xy = _field_centres(self.pipe, (solid != 0) & (solid != 5))
         return xy, np.full(len(xy), _CRITICAL_TYPE, np.uint8), np.ones(len(xy), np.float32)
+
+
+class TruthPerception(_Baseline):
+    """The world's truth map (0.2 m), every obstacle type at its nominal rating: vegetation
+    0.25, tactile 0.75, the critical types 1. Knows what no sensor sees (behind a trunk,
+    under grass), so a course it fails is a failure of the behaviours or of the course."""
+
+    name = "truth"
+    RATING = {1: 0.25, 2: 0.75, 3: 1.0, 4: 1.0, 6: 1.0, 7: 1.0}
+
+    def __init__(self, config: Any, world: Any) -> None:
+        super().__init__(config)
+        truth = world.truth_map(resolution=0.2)
+        obstacle = truth.layers["obstacle"]
+        rows, cols = np.nonzero(np.isin(obstacle, list(self.RATING)))
+        x0, y0 = truth.origin
+        self.xy = np.column_stack([x0 + (cols + 0.5) * 0.2, y0 + (rows + 0.5) * 0.2])
+        self.types = obstacle[rows, cols].astype(np.uint8)
+        self.ratings = np.array([self.RATING[int(o)] for o in self.types], np.float32)
+
+    def update(self, scan: Any, vehicle: np.ndarray, mount: np.ndarray, column: Any, t: float):
+        self.after_update(vehicle)
+
+    def _obstacles(self):
+        near = np.hypot(*(self.xy - self._pose[:2, 3]).T) <= self.window
+        return self.xy[near], self.types[near], self.ratings[near]
 
 
 def make_perception(system: str, config: Any, world: Any):
@@ -241,4 +299,6 @@ def make_perception(system: str, config: Any, world: Any):
         return NaivePerception(config, world.extent)
     if system == "ground_only":
         return GroundOnlyPerception(config)
+    if system == "truth":
+        return TruthPerception(config, world)
     raise ValueError(f"unknown system '{system}'; choose from {', '.join(SYSTEMS)}")

@@ -1,0 +1,196 @@
+"""The navigation layer above the behaviours: a route over a grid of critical cells.
+
+RAVON's behaviours avoid obstacles locally (paper Sec. VII); where to go comes from above.
+A purely reactive layer is trapped by an obstacle wider than its sector maps reach (a ditch
+12 m across the trail, two branches forming a V), so the closed loop replans a route every
+``ControlParams.replan_period`` seconds over the critical cells the system's own short-term
+memory holds (``ug.Pipeline``'s map for ours), and the path sensor the behaviours read follows
+that route instead of the bare trail. The behaviours still read only the virtual sensors and
+the path sensor; the planner never sees the world.
+
+The same planner checks that a random course can be driven at all (over the simulator's truth
+map), so ``sim-eval`` does not score systems on courses no one could finish.
+
+Planning (numpy, no dependency): cells are blocked within ``clearance`` [m] of a critical
+cell (the robot's half width and a margin: the robot's centre line may not pass closer);
+every other cell costs 1 per metre plus ``near_cost`` falling linearly to 0 over ``band`` [m]
+beyond the blocked zone (keep clear where there is room). The cost to go is a wavefront
+(Bellman-Ford sweeps over the 8-neighbourhood, vectorised) from the target; the route
+descends it from the start. Unknown cells are free: the route is optimistic and the
+behaviours, which see the obstacles as they appear, keep the robot off them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["Grid", "distance_cells", "distance_to_polyline", "plan"]
+
+_SQ2 = math.sqrt(2.0)
+_STEPS = [(-1, -1, _SQ2), (-1, 0, 1.0), (-1, 1, _SQ2), (0, -1, 1.0),
+          (0, 1, 1.0), (1, -1, _SQ2), (1, 0, 1.0), (1, 1, _SQ2)]  # fmt: skip
+
+
+@dataclass(frozen=True)
+class Grid:
+    """A boolean grid of critical cells: row = y, column = x, cell [0, 0] at world origin
+    (x0, y0) (its corner), cells of `resolution` [m]."""
+
+    critical: np.ndarray
+    x0: float
+    y0: float
+    resolution: float
+    tactile: np.ndarray | None = None  # cells to test with the bumper (rating >= 0.5)
+
+    @classmethod
+    def from_points(cls, xy: np.ndarray, center: tuple[float, float], half_size: float,
+                    resolution: float = 0.2, tactile_xy: np.ndarray | None = None,
+                    fence: tuple[float, float, float, float] | None = None) -> Grid:  # fmt: skip
+        """The cells within half_size [m] of center that hold any of the world points xy
+        (critical) or tactile_xy (tactile); cells outside fence (x0, x1, y0, y1) [m] are
+        critical too."""
+        n = int(math.ceil(2.0 * half_size / resolution))
+        x0, y0 = center[0] - 0.5 * n * resolution, center[1] - 0.5 * n * resolution
+
+        def raster(pts: np.ndarray) -> np.ndarray:
+            grid = np.zeros((n, n), bool)
+            pts = np.asarray(pts, dtype=float).reshape(-1, 2)
+            c = np.floor((pts[:, 0] - x0) / resolution).astype(np.int64)
+            r = np.floor((pts[:, 1] - y0) / resolution).astype(np.int64)
+            ok = (r >= 0) & (r < n) & (c >= 0) & (c < n)
+            grid[r[ok], c[ok]] = True
+            return grid
+
+        tactile = None if tactile_xy is None else raster(tactile_xy)
+        critical = raster(xy)
+        if fence is not None:
+            cx = x0 + (np.arange(n) + 0.5) * resolution
+            cy = y0 + (np.arange(n) + 0.5) * resolution
+            out_x = (cx < fence[0]) | (cx > fence[1])
+            out_y = (cy < fence[2]) | (cy > fence[3])
+            critical |= out_y[:, None] | out_x[None, :]
+        return cls(critical, float(x0), float(y0), float(resolution), tactile)
+
+    def cell(self, x: float, y: float) -> tuple[int, int]:
+        """(row, column) of a world position, clipped into the grid."""
+        ny, nx = self.critical.shape
+        r = int(np.clip(math.floor((y - self.y0) / self.resolution), 0, ny - 1))
+        c = int(np.clip(math.floor((x - self.x0) / self.resolution), 0, nx - 1))
+        return r, c
+
+    def center(self, rc: np.ndarray) -> np.ndarray:
+        """World (x, y) of cell centres (K, 2) from (row, column) pairs (K, 2)."""
+        rc = np.asarray(rc, dtype=float).reshape(-1, 2)
+        return np.column_stack([self.x0 + (rc[:, 1] + 0.5) * self.resolution,
+                                self.y0 + (rc[:, 0] + 0.5) * self.resolution])  # fmt: skip
+
+
+def _shift(a: np.ndarray, dr: int, dc: int, fill: float) -> np.ndarray:
+    """out[r, c] = a[r + dr, c + dc] (fill outside)."""
+    out = np.full_like(a, fill)
+    ny, nx = a.shape
+    rs, re = max(0, -dr), min(ny, ny - dr)
+    cs, ce = max(0, -dc), min(nx, nx - dc)
+    out[rs:re, cs:ce] = a[rs + dr : re + dr, cs + dc : ce + dc]
+    return out
+
+
+def _relax(d: np.ndarray, cost: np.ndarray, max_sweeps: int) -> np.ndarray:
+    """Cost to go: d[u] = min(d[u], d[v] + step(u, v) * cost[u]) over the 8 neighbours v,
+    swept until nothing changes (or max_sweeps)."""
+    for _ in range(max_sweeps):
+        best = d
+        for dr, dc, step in _STEPS:
+            best = np.minimum(best, _shift(d, dr, dc, np.inf) + step * cost)
+        if np.array_equal(best, d):
+            break
+        d = best
+    return d
+
+
+def distance_cells(critical: np.ndarray, limit: int) -> np.ndarray:
+    """Chamfer distance [cells] of every cell to the nearest critical cell, up to limit
+    (cells farther away get limit)."""
+    d = np.where(critical, 0.0, float(limit))
+    return np.minimum(_relax(d, np.ones_like(d), limit + 1), float(limit))
+
+
+def plan(
+    grid: Grid, start: tuple[float, float], target: tuple[float, float], clearance: float,
+    band: float = 1.5, near_cost: float = 3.0, tactile_cost: float = 8.0,
+    extra: np.ndarray | None = None,
+) -> np.ndarray | None:  # fmt: skip
+    """World (x, y) waypoints (K, 2) from start to the reachable cell nearest target, or None
+    if the start is boxed in. Cells within clearance [m] of a critical cell are blocked (the
+    start's own blocked zone is left through its cheapest way out); within clearance of a
+    tactile cell they cost tactile_cost more per metre (a bumper test is slow: go round when
+    there is room). extra: a cost per metre added to every cell (the grid's shape), e.g. for
+    leaving the trail."""
+    res = grid.resolution
+    hard = int(math.ceil(clearance / res))
+    soft = hard + max(1, int(math.ceil(band / res)))
+    dist = distance_cells(grid.critical, soft)
+    blocked = dist * res < clearance
+    cost = 1.0 + near_cost * np.clip((soft - dist) / max(soft - hard, 1), 0.0, 1.0)
+    if grid.tactile is not None and grid.tactile.any():
+        cost = cost + tactile_cost * (distance_cells(grid.tactile, hard) * res < clearance)
+    if extra is not None:
+        cost = cost + extra
+    cost = np.where(blocked, np.inf, cost) * res
+    sr, sc = grid.cell(*start)
+    if blocked[sr, sc]:  # inside the blocked zone (a field marked around it): get out first
+        cost = np.where(blocked, 20.0 * res, cost)
+    # the reachable cell nearest the target: flood from the start, then pick
+    reach = _relax(_seed(blocked.shape, (sr, sc)), np.where(np.isfinite(cost), res, np.inf),
+                   4 * max(blocked.shape))  # fmt: skip
+    ok = np.isfinite(reach) & ~blocked
+    ok = ok if ok.any() else np.isfinite(reach)
+    if not ok.any():
+        return None
+    tr, tc = grid.cell(*target)
+    rr, cc = np.nonzero(ok)
+    k = int(np.argmin((rr - tr) ** 2 + (cc - tc) ** 2))
+    goal = (int(rr[k]), int(cc[k]))
+    togo = _relax(_seed(blocked.shape, goal), cost, 4 * max(blocked.shape))
+    if not np.isfinite(togo[sr, sc]):
+        return None
+    cells = [(sr, sc)]
+    ny, nx = blocked.shape
+    r, c = sr, sc
+    for _ in range(ny * nx):
+        if (r, c) == goal:
+            break
+        best, nxt = togo[r, c], None
+        for dr, dc, _ in _STEPS:
+            q, p = r + dr, c + dc
+            if 0 <= q < ny and 0 <= p < nx and togo[q, p] < best:
+                best, nxt = togo[q, p], (q, p)
+        if nxt is None:
+            break
+        r, c = nxt
+        cells.append(nxt)
+    return grid.center(np.array(cells))
+
+
+def distance_to_polyline(grid: Grid, polyline: np.ndarray) -> np.ndarray:
+    """[m] distance of every cell centre to a world polyline (K, 2), the grid's shape."""
+    ny, nx = grid.critical.shape
+    cx = grid.x0 + (np.arange(nx) + 0.5) * grid.resolution
+    cy = grid.y0 + (np.arange(ny) + 0.5) * grid.resolution
+    px, py = np.meshgrid(cx, cy)
+    best = np.full((ny, nx), np.inf)
+    w = np.asarray(polyline, dtype=float).reshape(-1, 2)
+    for a, b in zip(w[:-1], w[1:], strict=True):
+        d = b - a
+        t = np.clip(((px - a[0]) * d[0] + (py - a[1]) * d[1]) / max(float(d @ d), 1e-12), 0, 1)
+        best = np.minimum(best, np.hypot(px - a[0] - t * d[0], py - a[1] - t * d[1]))
+    return best
+
+
+def _seed(shape: tuple[int, int], rc: tuple[int, int]) -> np.ndarray:
+    d = np.full(shape, np.inf)
+    d[rc] = 0.0
+    return d

@@ -1,0 +1,107 @@
+"""The navigation layer's route planner (control/planner.py) on grids made in code."""
+
+import math
+
+import numpy as np
+import pytest
+
+from undergrowth.control.planner import Grid, distance_cells, plan
+
+
+def _wall(x: float, y0: float, y1: float, step: float = 0.1) -> np.ndarray:
+    ys = np.arange(y0, y1 + 1e-9, step)
+    return np.column_stack([np.full(len(ys), x), ys])
+
+
+def _min_distance(route: np.ndarray, pts: np.ndarray) -> float:
+    d = np.hypot(route[:, None, 0] - pts[None, :, 0], route[:, None, 1] - pts[None, :, 1])
+    return float(d.min())
+
+
+def test_distance_cells_counts_chamfer_steps_to_the_nearest_critical_cell():
+    g = np.zeros((9, 9), bool)
+    g[4, 4] = True
+    d = distance_cells(g, 10)
+    assert d[4, 4] == 0 and d[4, 7] == 3 and d[0, 4] == 4
+    assert d[5, 5] == pytest.approx(math.sqrt(2))
+    assert distance_cells(g, 2)[0, 0] == 2  # capped at the limit
+
+
+def test_the_route_goes_through_the_gap_in_a_wall_and_keeps_its_clearance():
+    wall = np.vstack([_wall(5.0, -10.0, 1.0), _wall(5.0, 3.5, 10.0)])  # gap y in (1, 3.5)
+    grid = Grid.from_points(wall, (5.0, 0.0), 10.0, 0.2)
+    route = plan(grid, (0.0, 0.0), (10.0, 0.0), clearance=0.9)
+    assert route is not None
+    assert np.hypot(*(route[-1] - (10.0, 0.0))) < 0.2
+    crossing = route[np.argmin(np.abs(route[:, 0] - 5.0))]
+    assert 1.0 + 0.9 <= crossing[1] <= 3.5 - 0.9 + 0.2
+    assert _min_distance(route, wall) >= 0.9 - 0.15  # cell centres: within half a cell
+
+
+def test_an_unreachable_target_gives_the_reachable_cell_nearest_it():
+    ring = np.array([(10 + 1.5 * math.cos(a), 1.5 * math.sin(a))
+                     for a in np.linspace(0, 2 * math.pi, 200)])  # fmt: skip
+    grid = Grid.from_points(ring, (5.0, 0.0), 10.0, 0.2)
+    route = plan(grid, (0.0, 0.0), (10.0, 0.0), clearance=0.9)
+    assert route is not None
+    end = np.hypot(*(route[-1] - (10.0, 0.0)))
+    assert 1.5 + 0.9 - 0.2 <= end <= 1.5 + 0.9 + 0.4  # at the edge of the ring's blocked zone
+
+
+def test_a_boxed_in_start_leaves_through_the_cheapest_way_out():
+    grid = Grid.from_points([(0.5, 0.0)], (0.0, 0.0), 5.0, 0.2)
+    route = plan(grid, (0.0, 0.0), (-4.0, 0.0), clearance=0.9)
+    assert route is not None and route[-1][0] < -3.5
+
+
+def test_the_fence_keeps_the_route_inside_the_operating_area():
+    wall = _wall(5.0, -2.0, 10.0)  # only a way round below, and the fence cuts it at y = -1
+    grid = Grid.from_points(wall, (5.0, 0.0), 10.0, 0.2, fence=(-10.0, 20.0, -1.0, 20.0))
+    route = plan(grid, (0.0, 0.0), (10.0, 0.0), clearance=0.9)
+    assert route is not None
+    assert route[:, 1].min() >= -1.0 + 0.9 - 0.15
+    assert route[-1][0] < 5.0  # no way past the wall inside the fence: it ends before it
+    free = Grid.from_points(wall, (5.0, 0.0), 10.0, 0.2)
+    round_it = plan(free, (0.0, 0.0), (10.0, 0.0), clearance=0.9)
+    assert round_it[:, 1].min() < -2.0 and round_it[-1][0] > 9.5
+
+
+def test_tactile_cells_are_gone_round_where_there_is_room_and_crossed_where_not():
+    rock = np.array([(5.0 + dx, dy) for dx in (-0.1, 0.1) for dy in (-0.1, 0.1)])
+    grid = Grid.from_points(np.zeros((0, 2)), (5.0, 0.0), 10.0, 0.2, tactile_xy=rock)
+    route = plan(grid, (0.0, 0.0), (10.0, 0.0), clearance=0.9)
+    assert _min_distance(route, rock) >= 0.9 - 0.15  # round the rock, not over it
+    hedge = _wall(5.0, -10.0, 10.0)  # tactile all the way across: test it with the bumper
+    grid = Grid.from_points(np.zeros((0, 2)), (5.0, 0.0), 10.0, 0.2, tactile_xy=hedge)
+    route = plan(grid, (0.0, 0.0), (10.0, 0.0), clearance=0.9)
+    assert np.hypot(*(route[-1] - (10.0, 0.0))) < 0.2
+    assert np.abs(route[:, 1]).max() < 1.0  # straight through, no pointless detour
+
+
+def test_routes_are_made_of_neighbouring_cells():
+    wall = _wall(5.0, -3.0, 3.0)
+    grid = Grid.from_points(wall, (5.0, 0.0), 10.0, 0.2)
+    route = plan(grid, (0.0, 0.0), (10.0, 0.0), clearance=0.9)
+    steps = np.hypot(*np.diff(route, axis=0).T)
+    assert np.all(steps <= 0.2 * math.sqrt(2) + 1e-6) and np.all(steps > 0)
+
+
+def test_the_truth_system_sees_what_no_sensor_sees():
+    from undergrowth import Config, sim
+    from undergrowth.control.perception import make_perception
+
+    world = sim.load_scenario({
+        "name": "rock_behind_trunk", "extent": [-5, 20, -8, 8],
+        "objects": [{"type": "trunk", "center": [5.0, 0.0], "radius": 0.3, "height": 3.0},
+                    {"type": "rock", "center": [7.0, 0.0], "size": [0.5, 0.5, 0.4]}],
+        "start": {"position": [0, 0], "yaw_deg": 0}, "goal": [15, 0],
+    })  # fmt: skip
+    truth = make_perception("truth", Config(), world)
+    truth.update(None, np.eye(4), np.eye(4), None, 0.0)  # no scan needed
+    crit = truth.critical_xy()
+    tact = truth.tactile_xy()
+    assert len(crit) and np.all(np.hypot(crit[:, 0] - 5.0, crit[:, 1]) < 0.5)  # the trunk
+    assert len(tact) and np.all(np.hypot(tact[:, 0] - 7.0, tact[:, 1]) < 0.5)  # the rock behind
+    front = truth.sensors["front/critical"]
+    k = int(np.argmin(np.abs(front.angles)))
+    assert front.distance[k] == pytest.approx(5.0 - 0.3 - 0.4, abs=0.25)  # footprint to bark
