@@ -129,6 +129,7 @@ struct ScanParams {
     double min_range = 0.0;        ///< [m] returns closer to the sensor are discarded.
     double d_min = 0.2;            ///< [m] search distance of Eq. 1 (one 0.2 m map field).
     double lookahead = 1.0;        ///< [m] reach of the undercut test of representatives.
+    double gap_climb_deg = 15.0;   ///< [deg] over the last slope, the rise across a gap.
     double ground_band = 0.1;      ///< [m] |height over surface| up to which a point is GROUND.
     double sky_margin = 0.0;       ///< [m] extra margin over vehicle.height before SKY.
     double extrapolation = 1.0;    ///< [m] how far past the last representative points are judged.
@@ -146,6 +147,12 @@ struct ScanParams {
         f(p.lookahead, NonNegative("lookahead", "m",
                                    "a representative is dropped when a return this far ahead "
                                    "lies lower than the climb limit allows (it was vegetation)"));
+        f(p.gap_climb_deg,
+          Between("gap_climb_deg", "deg",
+                  "across a stretch with no return (a shadow) the surface rises at most "
+                  "vehicle.max_step plus this much steeper than its last segment (a canopy "
+                  "behind its trunk is not ground)",
+                  0.0, 90.0));
         f(p.ground_band,
           Positive("ground_band", "m", "points within this height of the surface are GROUND"));
         f(p.sky_margin,

@@ -17,6 +17,8 @@ AnalysisParams AnalysisParams::From(const Config& c) {
     a.search.d_min = c.scan.d_min;
     a.search.tan_climb = std::tan(c.vehicle.ClimbLimit());
     a.search.lookahead = c.scan.lookahead;
+    a.search.gap_rise = c.vehicle.max_step;
+    a.search.gap_climb = c.scan.gap_climb_deg * kDegToRad;
     a.tan_climb = static_cast<float>(a.search.tan_climb);
     a.tan_descent = static_cast<float>(std::tan(c.vehicle.DescentLimit()));
     a.max_step = static_cast<float>(c.vehicle.max_step);

@@ -54,6 +54,7 @@ void ExtractRepresentatives(const PlanePoint* points, std::size_t n, PlanePoint 
     const auto count = static_cast<std::int32_t>(n);
     double gs = gr0.s;
     double gz = gr0.z;
+    double last_slope = 0.0;  // of the last segment gr_{i-1} -> gr_i
     // First point strictly beyond gr_0.
     std::int32_t j = 0;
     while (j < count && !(points[j].s > gs)) ++j;
@@ -74,11 +75,20 @@ void ExtractRepresentatives(const PlanePoint* points, std::size_t n, PlanePoint 
             // reads C_i = {s_min(M_i)} here; after a gap (a shadow, sparse beams) that nearest
             // point is often a grass top while a penetrating ground return lies a few cm
             // farther, so the sliding window lets the least-slope / lowest rule pick it.
-            while (k < count && !in_cone(points[k])) ++k;
+            // Across the gap the surface rises no steeper than the last segment plus
+            // gap_climb (beyond gap_rise): see the header.
+            const double tan_gap =
+                std::tan(std::min(std::atan(search.tan_climb),
+                                  std::atan(std::max(0.0, last_slope)) + search.gap_climb));
+            auto in_reach = [&](const PlanePoint& p) {
+                return in_cone(p) && (p.z <= search.gap_above ||
+                                      p.z - gz <= search.gap_rise + tan_gap * (p.s - gs));
+            };
+            while (k < count && !in_reach(points[k])) ++k;
             if (k == count) break;  // M_i is empty: the surface ends here.
             const double slid_limit = points[k].s + search.d_min;
             for (; k < count && points[k].s <= slid_limit; ++k) {
-                if (in_cone(points[k])) c.Offer(points[k], k);
+                if (in_reach(points[k])) c.Offer(points[k], k);
             }
         }
         const std::int32_t a = c.least_slope;
@@ -92,6 +102,7 @@ void ExtractRepresentatives(const PlanePoint* points, std::size_t n, PlanePoint 
             next = q;
         }
         reps->push_back(next);
+        if (points[next].s - gs > 1e-6) last_slope = (points[next].z - gz) / (points[next].s - gs);
         gs = points[next].s;
         gz = points[next].z;
         j = next + 1;

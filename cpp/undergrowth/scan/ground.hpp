@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "undergrowth/core/types.hpp"
@@ -14,6 +15,11 @@ struct RepresentativeSearch {
     double d_min = 0.2;      ///< [m] search distance.
     double tan_climb = 1.0;  ///< tan(alpha_max): the climbing limit as rise over run.
     double lookahead = 1.0;  ///< [m] reach of the undercut test (see ExtractRepresentatives).
+    double gap_rise = 0.3;   ///< [m] rise always allowed across a stretch with no return.
+    double gap_climb = 0.2617993877991494;  ///< [rad] steeper than the surface so far, beyond.
+    /// [m] the gap rule judges only points higher than this (the sensor's height: points hit
+    /// by rising beams); -inf: every point.
+    double gap_above = -std::numeric_limits<double>::infinity();
 };
 
 /// Ground representatives gr_1..gr_K by Equation set 1-2, starting from gr_0.
@@ -29,6 +35,13 @@ struct RepresentativeSearch {
 /// Beyond the paper, a chosen gr_{i+1} is replaced by a point q of M_i up to `lookahead` ahead
 /// of it when q lies lower than gr_{i+1} by more than alpha_max allows over their distance:
 /// that return passed beneath or through gr_{i+1}, which is therefore vegetation, not ground.
+/// Also beyond the paper: after an empty window (a shadow or a gap between beams) the surface
+/// may rise to a point above gap_above (one hit by a rising beam) by gap_rise plus its run
+/// times tan(a + gap_climb), a the slope of the last segment (0 if falling), no more: what
+/// lies higher beyond a shadow is the structure that cast it or something above (a canopy's
+/// underside behind its trunk), not ground the 45 degree cone would let the surface climb
+/// onto. Points below the sensor are left to the cone: sparse beams leave long gaps on any
+/// hill, and only overhead structure is met by rising beams that often.
 /// Cost: the window of each representative is scanned once, and a forward search past an empty
 /// window never revisits the points it skips, so the search is linear in the number of points
 /// times the (small) number of points per d_min window.

@@ -205,7 +205,9 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
     // 3. Ground representatives (Eq. 1-2) from gr_0 beneath the front of the footprint.
     const PlanePoint gr0{static_cast<float>(frame.gr0_s), 0.0F};
     reps_.clear();
-    ExtractRepresentatives(col.p.data(), n, gr0, params_.search, &reps_);
+    RepresentativeSearch search = params_.search;
+    search.gap_above = sensor.z;  // the gap rule judges points hit by rising beams
+    ExtractRepresentatives(col.p.data(), n, gr0, search, &reps_);
     col.profile.Reset(gr0);
     for (std::int32_t r : reps_) col.profile.Append(col.p[static_cast<std::size_t>(r)], r);
     // 4. The five classes by height over the surface (Fig. 3), after the refinements of the

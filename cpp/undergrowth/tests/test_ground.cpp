@@ -95,6 +95,43 @@ TEST(Ground, EmptyWindowSearchContinuesToTheNextPointInTheCone) {
     EXPECT_NEAR(pts[reps.back()].s, 6.0F, 1e-4F);
 }
 
+TEST(Ground, ACanopyBehindItsTrunksShadowIsNotGround) {
+    // Flat ground to 9.7 m, a trunk (9.75 m, 0..2.5 m: outside the cone), its shadow, and the
+    // underside of a canopy rising from 2.4 m at 10.5 m to 3.2 m at 13 m: inside the 45 degree
+    // cone from the last ground point, yet 2.4 m up across a 0.8 m gap.
+    auto pts = Line(0.05, 9.7, 0.05, 0.0);
+    for (double z = 0.0; z <= 2.5; z += 0.1) pts.push_back({9.75F, static_cast<float>(z)});
+    const auto canopy = Line(10.5, 13.0, 0.1, 0.32, 2.4);
+    pts.insert(pts.end(), canopy.begin(), canopy.end());
+    const auto reps = Reps(pts);
+    ASSERT_FALSE(reps.empty());
+    for (std::int32_t r : reps) EXPECT_LE(pts[r].z, 0.06F) << pts[r].s;
+    EXPECT_LE(pts[reps.back()].s, 9.75F);
+}
+
+TEST(Ground, AFarCanopyBeyondALongShadowIsNotGround) {
+    // As a panned LMS291 saw it in a random course: the last ground return at 9.6 m, nothing
+    // (a shadow) to 18.7 m, then a canopy's underside 3.6-5.5 m up, a 21 degree rise.
+    auto pts = Line(0.1, 9.6, 0.3, 0.0);
+    for (double s = 18.75; s <= 20.0; s += 0.05) {
+        pts.push_back({static_cast<float>(s), static_cast<float>(3.6 + 1.5 * (s - 18.75))});
+    }
+    const auto reps = Reps(pts);
+    ASSERT_FALSE(reps.empty());
+    EXPECT_LE(pts[reps.back()].s, 9.65F);
+}
+
+TEST(Ground, AHillBeyondARocksShadowIsStillClimbed) {
+    // Ground to 4 m, a rock's shadow to 5.5 m, then a 20 degree hill: its first return lies
+    // 0.55 m above the last ground point, within max_step + 1.5 m x tan(15 deg).
+    auto pts = Line(0.05, 4.0, 0.05, 0.0);
+    const double t25 = std::tan(20.0 * 3.14159265 / 180.0);
+    const auto hill = Line(5.5, 9.0, 0.1, t25, 1.5 * t25);
+    pts.insert(pts.end(), hill.begin(), hill.end());
+    const auto reps = Reps(pts);
+    EXPECT_NEAR(pts[reps.back()].s, 9.0F, 1e-3F);
+}
+
 TEST(Ground, NothingInTheConeGivesNoRepresentative) {
     const std::vector<PlanePoint> pts = {{0.1F, 1.0F}, {0.2F, 2.0F}};
     EXPECT_TRUE(Reps(pts).empty());
