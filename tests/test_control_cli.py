@@ -40,7 +40,7 @@ def test_sim_eval_takes_control_parameters_and_the_truth_system(tmp_path):
                             "-p", "squeeze_margin=0.1", "--json", str(out)])  # fmt: skip
     assert r.exit_code == 0, r.output
     rep = json.loads(out.read_text())
-    assert rep["settings"]["control_params"] == {"replan_period": "0.5", "squeeze_margin": "0.1"}
+    assert rep["settings"]["control_params"] == {"replan_period": 0.5, "squeeze_margin": 0.1}
     assert [c["system"] for c in rep["courses"]] == ["truth"]
     assert rep["courses"][0]["time_s"] <= 3.0
 

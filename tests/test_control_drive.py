@@ -33,6 +33,9 @@ HIDDEN_ROCK = {
 }
 
 
+REACTIVE = control.ControlParams(replan_period=0.0)  # the behaviours alone, no route
+
+
 def test_a_short_course_is_reached_the_same_way_twice():
     a = control.drive(MEADOW, max_time=30.0, seed=3)
     b = control.drive(MEADOW, max_time=30.0, seed=3)
@@ -44,8 +47,8 @@ def test_a_short_course_is_reached_the_same_way_twice():
 
 
 def test_a_rock_hidden_in_grass_means_creep_contact_back_off_and_a_detour():
-    # the behaviours alone (no route, the default): they meet the rock
-    res = control.drive(HIDDEN_ROCK, max_time=60.0)
+    # the behaviours alone (no route): they meet the rock
+    res = control.drive(HIDDEN_ROCK, max_time=60.0, params=REACTIVE)
     s = res.summary()
     assert s["reached"] and s["collisions"] == 0, s
     assert s["creep_time_s"] > 0.5
@@ -61,11 +64,8 @@ def test_a_rock_hidden_in_grass_means_creep_contact_back_off_and_a_detour():
     assert len(beside) and np.min(np.abs(beside[:, 1] - 0.1)) > 0.6
 
 
-ROUTED = control.ControlParams(replan_period=1.0, squeeze_margin=0.1)
-
-
 def test_the_route_goes_round_a_rock_the_map_rates_tactile_where_there_is_room():
-    res = control.drive(HIDDEN_ROCK, max_time=60.0, params=ROUTED)
+    res = control.drive(HIDDEN_ROCK, max_time=60.0)  # the route: the default
     s = res.summary()
     assert s["success"] and s["tactile_contacts"] == 0, s
     beside = res.path[(res.path[:, 0] > 7.5) & (res.path[:, 0] < 8.5)]
@@ -85,10 +85,10 @@ DITCH_ACROSS = {
 
 
 def test_the_route_leads_round_a_ditch_wider_than_the_sector_maps_see():
-    routed = control.drive(DITCH_ACROSS, max_time=30.0, params=ROUTED)
+    routed = control.drive(DITCH_ACROSS, max_time=30.0)
     assert routed.success, routed.summary()
     crossing = routed.path[np.argmin(np.abs(routed.path[:, 0] - 9.0))]
     assert crossing[1] > 4.6 + 0.7  # round the ditch's end (y = 4 + its half width)
     assert routed.summary()["mean_speed_mps"] > 1.2  # planned, not felt out
-    reactive = control.drive(DITCH_ACROSS, max_time=30.0)
+    reactive = control.drive(DITCH_ACROSS, max_time=30.0, params=REACTIVE)
     assert not reactive.success

@@ -7,8 +7,10 @@ VII, VIII-B).
     res.summary()   # time, mean speed, creep time, tactile contacts, back-offs, collisions
 
 Modules: ``behaviours`` (iB2C-style behaviours and fusion), ``network`` (their wiring),
-``vehicle`` (RAVON's double-Ackermann / crab kinematics), ``perception`` (our Pipeline and two
-baselines), ``loop`` (the closed loop), ``evaluate`` (``undergrowth sim-eval``).
+``vehicle`` (RAVON's double-Ackermann / crab kinematics), ``perception`` (our Pipeline, two
+baselines and the truth upper bound), ``planner`` (the route over the map's critical cells, the
+navigation layer above the behaviours), ``loop`` (the closed loop), ``evaluate``
+(``undergrowth sim-eval``).
 """
 
 from __future__ import annotations

@@ -151,7 +151,7 @@ def sim_eval(
 
     sim.sensor(sensor)  # unknown names fail here, before any process starts
     control_params(params)  # and bad control parameters
-    over = dict(params or {})
+    over = {k: float(v) for k, v in (params or {}).items()}
     tasks = [(s, cs, d, sensor, max_time, over) for cs, d in courses_of(courses, seed)
              for s in systems]  # fmt: skip
     if on_result is None:

@@ -136,7 +136,8 @@ class PathSensor:
 
 class Router:
     """The navigation layer: every replan_period [s] a route (``planner.plan``) from the robot
-    to the trail point route_horizon [m] ahead over the perception's critical cells; reads
+    to the trail point route_horizon [m] ahead over the perception's critical cells, keeping
+    route_clearance off them; reads
     like a PathSensor (bearing, distance of the route's look-ahead point). Without a route
     that reaches the target (boxed in, or the way ahead closed by critical cells, which in
     bushes may be false), the trail's: the behaviours then feel their way along it.
@@ -163,7 +164,7 @@ class Router:
                    extra=extra)  # fmt: skip
         reach = p.route_clearance + 2.0 * p.route_resolution
         if way is None or len(way) < 2 or np.hypot(*(way[-1] - target)) > reach:
-            self.route = None  # no clear way to the target: the behaviours feel it out
+            self.route = None  # no way to the target: the behaviours feel it out
             return
         way[0] = (x, y)
         self.route = PathSensor(way, p.lookahead)

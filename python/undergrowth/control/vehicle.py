@@ -52,9 +52,9 @@ class ControlParams:
     corridor_margin: float = 0.2  # [m] lateral margin of the swept corridor on each side
     side_margin: float = 0.25  # [m] no turning towards a critical obstacle this close beside
     # [m] margin where nothing wider is free (squeezing, at squeeze_speed): negative accepts
-    # obstacle fields (0.2 m) whose centre lies up to a field inside the footprint's edge; the
-    # forest trail's bushes need it (their fringes come out critical), true obstacles' tips
-    # are then touched (0.1 keeps every field outside, see docs/control.md)
+    # obstacle fields (0.2 m) whose centre lies up to a field inside the footprint's edge. The
+    # forest trail's bushes need it (the map holds their fringes critical); true branch tips
+    # are then touched (0.1 keeps every field outside; docs/control.md measures both)
     squeeze_margin: float = -0.2
     squeeze_speed: float = 0.8  # [m/s] through such a gap (not creeping: a slow pass lets
     # the map pile up false critical fields in bushes, see docs/control.md)
@@ -64,11 +64,14 @@ class ControlParams:
     backoff_distance: float = 2.5  # [m] how far to back off after a contact or a stall
     stall_time: float = 2.0  # [s] stopped this long by a critical obstacle: back off
     # route (navigation layer above the behaviours, python/undergrowth/control/planner.py)
-    # [s] between routes over the map's critical cells; 0 (default): no route, the behaviours
-    # follow the trail alone (the paper's reactive layer; see docs/control.md for both)
-    replan_period: float = 0.0
+    # [s] between routes over the map's critical cells; 0: no route, the behaviours follow
+    # the trail alone (the paper's reactive layer; docs/control.md measures both)
+    replan_period: float = 1.0
     route_horizon: float = 15.0  # [m] the route leads to the trail point this far ahead
-    route_clearance: float = 0.9  # [m] the route's centre line keeps this far off critical cells
+    # [m] the route's centre line keeps this far off critical cells: half the width and 0.1 m
+    # (0.9 keeps truth off obstacles better on random courses, but the forest trail's bushes,
+    # whose fringes the map holds critical, leave no more than 0.8; docs/control.md)
+    route_clearance: float = 0.8
     route_resolution: float = 0.4  # [m] cells of the route's grid
     route_corridor: float = 2.0  # [m] from the trail, free; beyond it the cost grows
     off_trail_cost: float = 2.0  # [per m] extra, reached route_corridor beyond the corridor
