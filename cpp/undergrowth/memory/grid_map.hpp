@@ -197,6 +197,9 @@ private:
     void TraceBeam(const Vec3& from, const Vec3& to);
     void CountPass(Index idx, float z0, float z1);
     float Vegetation(const Field& f, int slot, std::size_t s, float* permeability) const;
+    // Whether an OVERHANGING part starts within a voxel of the top of the field's
+    // ground-contact structure (then it is that structure's upper part).
+    bool RestsOnContact(const Field& f, const ObjectPart& overhang) const;
 
     Config config_;
     int n_ = 200;

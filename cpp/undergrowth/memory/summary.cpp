@@ -8,8 +8,15 @@
 // A part is flexible when vegetation >= 0.5: vegetation parts that beams never pass turn
 // TACTILE, TACTILE parts that beams keep passing turn VEGETATION. Critical types never change:
 // the paper keeps overhangs and insurmountable structure critical even if flexible.
+//
+// An OVERHANGING part whose bottom lies no more than one voxel above the top of the field's
+// ground-contact structure (its vegetation or TACTILE part) overhangs nothing: it is the upper
+// part of that structure (a bush's bulging fringe, seen with free space beneath it in one
+// scan and the bush's body beneath it in another) and is read as that structure. A branch
+// over grass keeps its gap, and its type.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "undergrowth/memory/grid_map.hpp"
 
@@ -38,6 +45,15 @@ float RateGround(const GroundInfo& g, const Config& c) {
 
 }  // namespace
 
+bool GridMap::RestsOnContact(const Field& f, const ObjectPart& overhang) const {
+    const ObjectPart& veg = f.parts[static_cast<int>(Slot::kVegetation)];
+    const ObjectPart& solid = f.parts[static_cast<int>(Slot::kSolid)];
+    float top = -std::numeric_limits<float>::infinity();
+    if (!veg.Empty()) top = std::max(top, veg.top);
+    if (!solid.Empty() && !IsCritical(solid.type)) top = std::max(top, solid.top);
+    return overhang.bottom <= top + static_cast<float>(vsize_);
+}
+
 float GridMap::Vegetation(const Field& f, int slot, std::size_t s, float* permeability) const {
     const ObjectPart& part = f.parts[slot];
     // Clamped in double before the casts: a part's heights come from the caller's data.
@@ -65,6 +81,7 @@ Obstacle GridMap::EffectiveType(Index idx, int slot, float* vegetation, float* p
     float v = std::nanf("");
     float p = std::nanf("");
     Obstacle type = part.Empty() ? Obstacle::kNone : part.type;
+    if (type == Obstacle::kOverhanging && RestsOnContact(fields_[s], part)) type = Obstacle::kNone;
     if (!part.Empty() && (slot == static_cast<int>(Slot::kVegetation) ||
                           (slot == static_cast<int>(Slot::kSolid) && type == Obstacle::kTactile))) {
         v = Vegetation(fields_[s], slot, s, &p);
@@ -96,6 +113,7 @@ FieldSummary GridMap::Summary(Index idx) const {
         float vegetation = std::nanf("");
         float permeability = std::nanf("");
         const Obstacle type = EffectiveType(idx, k, &vegetation, &permeability);
+        if (type == Obstacle::kNone) continue;  // an overhang resting on the structure below
         out.rating = std::max(out.rating, RateType(type, part.top, config_));
         if (Severity(type) > Severity(out.type)) {
             out.type = type;

@@ -222,6 +222,33 @@ TEST(GridMapGrouping, TraversableAndObstacleStructureNeverMergeAndStackInOneFiel
     EXPECT_EQ(SummaryAt(m, 2.1, 2.1).type, Obstacle::kOverhanging);  // the worst part
 }
 
+TEST(GridMapGrouping, AnOverhangStartingAtTheTopOfABushIsTheBushsFringe) {
+    // One scan sees a bush's body 0.3-1.5 m, another its bulging fringe at 0.9-1.0 m with free
+    // space beneath (OVERHANGING): the fringe overhangs nothing, the field is the bush.
+    GridMap m{Config()};
+    m.Recentre(0.5, 0.5);
+    FrameBuilder a;
+    a.Ground(2.1, 2.1)
+        .Object(2.1, 2.1, 0.3, Obstacle::kTactile, 0)
+        .Object(2.1, 2.1, 1.5, Obstacle::kTactile, 0);
+    m.Insert(a.Frame());
+    FrameBuilder b;
+    b.Object(2.1, 2.1, 0.9, Obstacle::kOverhanging, 1)
+        .Object(2.1, 2.1, 1.0, Obstacle::kOverhanging, 1);
+    m.Insert(b.Frame());
+    ASSERT_FALSE(PartAt(m, 2.1, 2.1, Slot::kOverhang).Empty());  // kept, as evidence
+    EXPECT_EQ(SummaryAt(m, 2.1, 2.1).type, Obstacle::kTactile);
+    EXPECT_FALSE(IsCritical(SummaryAt(m, 2.1, 2.1).type));
+    // Starting more than a voxel above the bush's top, it overhangs: critical.
+    FrameBuilder c;
+    c.Ground(3.1, 2.1).Object(3.1, 2.1, 0.5, Obstacle::kVegetation, 2);
+    m.Insert(c.Frame());
+    FrameBuilder d;
+    d.Object(3.1, 2.1, 0.95, Obstacle::kOverhanging, 3);
+    m.Insert(d.Frame());
+    EXPECT_EQ(SummaryAt(m, 3.1, 2.1).type, Obstacle::kOverhanging);
+}
+
 Config EveryBeam() {
     Config c;
     c.map.trace_every = 1;

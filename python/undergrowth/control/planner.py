@@ -14,10 +14,11 @@ map), so ``sim-eval`` does not score systems on courses no one could finish.
 Planning (numpy, no dependency): cells are blocked within ``clearance`` [m] of a critical
 cell (the robot's half width and a margin: the robot's centre line may not pass closer);
 every other cell costs 1 per metre plus ``near_cost`` falling linearly to 0 over ``band`` [m]
-beyond the blocked zone (keep clear where there is room). The cost to go is a wavefront
-(Bellman-Ford sweeps over the 8-neighbourhood, vectorised) from the target; the route
-descends it from the start. Unknown cells are free: the route is optimistic and the
-behaviours, which see the obstacles as they appear, keep the robot off them.
+beyond the blocked zone (keep clear where there is room). The cost to come is a wavefront
+(Bellman-Ford sweeps over the 8-neighbourhood, vectorised) from the start; the route
+descends it from the reachable cell nearest the target. Unknown cells are free: the route is
+optimistic and the behaviours, which see the obstacles as they appear, keep the robot off
+them.
 """
 
 from __future__ import annotations
@@ -143,35 +144,33 @@ def plan(
     sr, sc = grid.cell(*start)
     if blocked[sr, sc]:  # inside the blocked zone (a field marked around it): get out first
         cost = np.where(blocked, 20.0 * res, cost)
-    # the reachable cell nearest the target: flood from the start, then pick
-    reach = _relax(_seed(blocked.shape, (sr, sc)), np.where(np.isfinite(cost), res, np.inf),
-                   4 * max(blocked.shape))  # fmt: skip
-    ok = np.isfinite(reach) & ~blocked
-    ok = ok if ok.any() else np.isfinite(reach)
+    # cost to come from the start (one wavefront); the reachable cell nearest the target is
+    # the goal, and the route descends the wavefront from it back to the start
+    come = _relax(_seed(blocked.shape, (sr, sc)), cost, 4 * max(blocked.shape))
+    ok = np.isfinite(come) & ~blocked
+    ok = ok if ok.any() else np.isfinite(come)
     if not ok.any():
         return None
     tr, tc = grid.cell(*target)
     rr, cc = np.nonzero(ok)
     k = int(np.argmin((rr - tr) ** 2 + (cc - tc) ** 2))
     goal = (int(rr[k]), int(cc[k]))
-    togo = _relax(_seed(blocked.shape, goal), cost, 4 * max(blocked.shape))
-    if not np.isfinite(togo[sr, sc]):
-        return None
-    cells = [(sr, sc)]
+    cells = [goal]
     ny, nx = blocked.shape
-    r, c = sr, sc
+    r, c = goal
     for _ in range(ny * nx):
-        if (r, c) == goal:
+        if (r, c) == (sr, sc):
             break
-        best, nxt = togo[r, c], None
+        best, nxt = come[r, c], None
         for dr, dc, _ in _STEPS:
             q, p = r + dr, c + dc
-            if 0 <= q < ny and 0 <= p < nx and togo[q, p] < best:
-                best, nxt = togo[q, p], (q, p)
+            if 0 <= q < ny and 0 <= p < nx and come[q, p] < best:
+                best, nxt = come[q, p], (q, p)
         if nxt is None:
-            break
+            return None
         r, c = nxt
         cells.append(nxt)
+    cells.reverse()
     return grid.center(np.array(cells))
 
 

@@ -51,11 +51,11 @@ class ControlParams:
     stop_margin: float = 0.35  # [m] stop this far before a critical obstacle (plus braking)
     corridor_margin: float = 0.2  # [m] lateral margin of the swept corridor on each side
     side_margin: float = 0.25  # [m] no turning towards a critical obstacle this close beside
-    # [m] margin where nothing wider is free (squeezing, at squeeze_speed): negative accepts
-    # obstacle fields (0.2 m) whose centre lies up to a field inside the footprint's edge. The
-    # forest trail's bushes need it (the map holds their fringes critical); true branch tips
-    # are then touched (0.1 keeps every field outside; docs/control.md measures both)
-    squeeze_margin: float = -0.2
+    # [m] margin where nothing wider is free (squeezing, at squeeze_speed): the centre of an
+    # obstacle field (0.2 m) at least this far beyond the footprint's edge, so the field stays
+    # outside it (-0.2, accepting fields a field deep inside, let true branch tips touch;
+    # docs/control.md measures both)
+    squeeze_margin: float = 0.1
     squeeze_speed: float = 0.8  # [m/s] through such a gap (not creeping: a slow pass lets
     # the map pile up false critical fields in bushes, see docs/control.md)
     lookahead: float = 3.0  # [m] pure-pursuit look-ahead along the path
@@ -68,11 +68,9 @@ class ControlParams:
     # the trail alone (the paper's reactive layer; docs/control.md measures both)
     replan_period: float = 1.0
     route_horizon: float = 15.0  # [m] the route leads to the trail point this far ahead
-    # [m] the route's centre line keeps this far off critical cells: half the width and 0.1 m
-    # (0.9 keeps truth off obstacles better on random courses, but the forest trail's bushes,
-    # whose fringes the map holds critical, leave no more than 0.8; docs/control.md)
-    route_clearance: float = 0.8
-    route_resolution: float = 0.4  # [m] cells of the route's grid
+    route_clearance: float = 0.9  # [m] the route's centre line keeps this far off critical cells
+    route_resolution: float = 0.2  # [m] cells of the route's grid (the map's: 0.4 m cells
+    # round the clearance up by up to a cell, which closed the forest trail's bush squeeze)
     route_corridor: float = 2.0  # [m] from the trail, free; beyond it the cost grows
     off_trail_cost: float = 2.0  # [per m] extra, reached route_corridor beyond the corridor
     # bumper (python/undergrowth/sim/contact.py)
