@@ -98,8 +98,7 @@ def test_the_truth_system_sees_what_no_sensor_sees():
     })  # fmt: skip
     truth = make_perception("truth", Config(), world)
     truth.update(None, np.eye(4), np.eye(4), None, 0.0)  # no scan needed
-    crit = truth.critical_xy()
-    tact = truth.tactile_xy()
+    crit, tact = truth.route_cells()
     assert len(crit) and np.all(np.hypot(crit[:, 0] - 5.0, crit[:, 1]) < 0.5)  # the trunk
     assert len(tact) and np.all(np.hypot(tact[:, 0] - 7.0, tact[:, 1]) < 0.5)  # the rock behind
     front = truth.sensors["front/critical"]

@@ -136,13 +136,12 @@ class PathSensor:
 
 class Router:
     """The navigation layer: every replan_period [s] a route (``planner.plan``) from the robot
-    to the trail point route_horizon [m] ahead over the perception's critical cells, keeping
-    route_clearance off them; reads
-    like a PathSensor (bearing, distance of the route's look-ahead point). Without a route
-    that reaches the target (boxed in, or the way ahead closed by critical cells, which in
-    bushes may be false), the trail's: the behaviours then feel their way along it.
-    fence: (x0, x1, y0, y1) [m] of the operating area (a geofence; the simulator's terrain):
-    the route stays inside."""
+    to the trail point route_horizon [m] ahead over the perception's ``route_cells()``,
+    keeping route_clearance off the critical ones; reads like a PathSensor (bearing, distance
+    of the route's look-ahead point). Without a route that reaches the target (boxed in, or
+    the way ahead closed by critical cells, which in bushes may be false), the trail's: the
+    behaviours then feel their way along it. fence: (x0, x1, y0, y1) [m] of the operating
+    area (a geofence; the simulator's terrain): the route stays inside."""
 
     def __init__(self, params: ControlParams, trail: PathSensor,
                  fence: tuple[float, float, float, float] | None = None) -> None:  # fmt: skip
@@ -156,8 +155,8 @@ class Router:
         p = self.p
         target = self.trail.point(self.trail.s + p.route_horizon)
         half = p.route_horizon + 5.0
-        grid = Grid.from_points(perception.critical_xy(), (x, y), half, p.route_resolution,
-                                perception.tactile_xy(), self.fence)  # fmt: skip
+        critical, tactile = perception.route_cells()
+        grid = Grid.from_points(critical, (x, y), half, p.route_resolution, tactile, self.fence)
         off = distance_to_polyline(grid, self.trail.w) - p.route_corridor
         extra = p.off_trail_cost * np.clip(off / max(p.route_corridor, 1e-3), 0.0, 1.0)
         way = plan(grid, (x, y), (float(target[0]), float(target[1])), p.route_clearance,

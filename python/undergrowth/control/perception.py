@@ -59,16 +59,13 @@ class OursPerception:
     def mark_critical(self, x: float, y: float, radius: float, t: float) -> None:
         self.pipe.mark_critical(x, y, radius, t)
 
-    def critical_xy(self) -> np.ndarray:
-        """World (x, y) [m] of the map's critical fields (for the route planner)."""
-        return _field_centres(self.pipe, self.pipe.map.layers["critical"] > 0.5)
-
-    def tactile_xy(self) -> np.ndarray:
-        """World (x, y) [m] of the fields to test with the bumper (rating >= 0.5, not
-        critical)."""
+    def route_cells(self) -> tuple[np.ndarray, np.ndarray]:
+        """World (x, y) [m] of the map's critical fields and of the fields to test with the
+        bumper (rating >= 0.5, not critical), for the route planner."""
         layers = self.pipe.map.layers
-        rating = np.nan_to_num(layers["rating"], nan=0.0)
-        return _field_centres(self.pipe, (rating >= 0.5) & ~(layers["critical"] > 0.5))
+        critical = layers["critical"] > 0.5
+        tactile = (np.nan_to_num(layers["rating"], nan=0.0) >= 0.5) & ~critical
+        return _field_centres(self.pipe, critical), _field_centres(self.pipe, tactile)
 
 
 def _field_centres(pipe: Pipeline, mask: np.ndarray) -> np.ndarray:
@@ -172,19 +169,13 @@ class _Baseline(ABC):
             self.regions, xy, types, ratings, self._pose, self.config.vehicle
         )
 
-    def critical_xy(self) -> np.ndarray:
-        """World (x, y) [m] of the critical cells the baseline sees, marks included (for the
-        route planner)."""
-        xy, types, _ = self._obstacles()
-        for mx, my, _ in self._marks:
-            xy = np.concatenate([xy, [[mx, my]]])
-            types = np.concatenate([types, [_CRITICAL_TYPE]]).astype(np.uint8)
-        return xy[np.isin(types, (3, 4, 6, 7))]
-
-    def tactile_xy(self) -> np.ndarray:
-        """World (x, y) [m] of the cells the baseline would test with the bumper."""
+    def route_cells(self) -> tuple[np.ndarray, np.ndarray]:
+        """World (x, y) [m] of the critical cells the baseline sees (marks included) and of
+        the cells it would test with the bumper, for the route planner."""
         xy, types, ratings = self._obstacles()
-        return xy[(ratings >= 0.5) & ~np.isin(types, (3, 4, 6, 7))]
+        critical = np.isin(types, (3, 4, 6, 7))
+        marks = np.array([(mx, my) for mx, my, _ in self._marks]).reshape(-1, 2)
+        return np.concatenate([xy[critical], marks]), xy[(ratings >= 0.5) & ~critical]
 
     def after_update(self, vehicle: np.ndarray) -> None:
         self._pose = vehicle
