@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 import undergrowth as ug
-from undergrowth.simdrive import along
+from undergrowth.simdrive import along, sense
 
 _PAGE = os.sysconf("SC_PAGE_SIZE")
 LOOP = np.array([[0.0, -15.0], [30.0, -15.0], [30.0, 15.0], [0.0, 15.0], [0.0, -15.0]])
@@ -107,11 +107,7 @@ def soak(
         t = k * s.period
         x, y, yaw = _position(speed * t)
         vehicle = world.vehicle_pose(x, y, yaw)
-        mount = world.sensor_pose(vehicle)
-        scan = world.scan(s, mount, t)
-        column = np.zeros(len(scan.points), np.int32) if s.panned else scan.column
-        out = pipe.process(scan.points, vehicle, column=column,
-                           sensor_pose=np.linalg.inv(vehicle) @ mount, stamp=t)  # fmt: skip
+        _, out = sense(world, s, pipe, vehicle, t)
         res.ms.append(out.timing["total"])
         res.points += len(out)
         if k % check_every == 0 or k == frames - 1:

@@ -15,7 +15,7 @@ import numpy as np
 from undergrowth.config import Config
 from undergrowth.pipeline import FrameResult, Pipeline
 
-__all__ = ["DriveLog", "along", "drive", "map_agreement"]
+__all__ = ["DriveLog", "along", "drive", "map_agreement", "sense"]
 
 
 @dataclass
@@ -48,6 +48,17 @@ def along(waypoints: np.ndarray, distance: float) -> tuple[float, float, float]:
     return float(w[-1, 0]), float(w[-1, 1]), 0.0
 
 
+def sense(world: Any, s: Any, pipe: Pipeline, vehicle: np.ndarray, t: float):
+    """One scan of sensor model s at the vehicle pose (world_T_vehicle) at time t, through
+    the pipeline: (scan, FrameResult). A panned line scanner's scan is one column."""
+    mount = world.sensor_pose(vehicle)
+    scan = world.scan(s, mount, t)
+    column = np.zeros(len(scan.points), np.int32) if s.panned else scan.column
+    out = pipe.process(scan.points, vehicle, column=column,
+                       sensor_pose=np.linalg.inv(vehicle) @ mount, stamp=t)  # fmt: skip
+    return scan, out
+
+
 def drive(
     world: Any,
     waypoints: Any,
@@ -71,11 +82,7 @@ def drive(
         t = k * period
         x, y, yaw = along(w, speed * t)
         vehicle = world.vehicle_pose(x, y, yaw)
-        mount = world.sensor_pose(vehicle)
-        scan = world.scan(s, mount, t)
-        column = np.zeros(len(scan.points), np.int32) if s.panned else scan.column
-        out = pipe.process(scan.points, vehicle, column=column,
-                           sensor_pose=np.linalg.inv(vehicle) @ mount, stamp=t)  # fmt: skip
+        _, out = sense(world, s, pipe, vehicle, t)
         log.poses.append(vehicle)
         log.stamps.append(t)
         log.ms.append(out.timing["total"])
