@@ -177,3 +177,36 @@ def test_an_empty_world_drives_at_top_speed():
     d = Network(V).step(perceive())
     assert d.mode == "follow" and d.command.speed == pytest.approx(V.max_speed)
     assert math.isclose(d.allowed, V.max_speed)
+
+
+def test_the_rear_swings_out_of_a_turn_so_an_obstacle_beside_it_blocks_turning_away():
+    """Counter-phase steering turns the body about the middle between the axles: beside the
+    front, a turn towards an obstacle is blocked; beside the rear, a turn away from it."""
+    from undergrowth.control.behaviours import clearance
+
+    evade = EvadeCritical(V)
+    rear_x, hw, margin, pivot = evade.body
+    assert rear_x < pivot < 0.0 < V.front_x
+    ks = np.array([0.3, 0.0, -0.3])  # left, straight, right
+    fx = V.front_x
+    front_left = np.array([[0.0, hw + 0.5 * margin]])
+    rear_left = np.array([[0.5 * (rear_x + pivot), hw + 0.5 * margin]])
+    far_left = np.array([[0.5 * (rear_x + pivot), hw + 2.0 * margin]])
+    free = clearance(front_left, ks, hw, fx, evade.body)
+    assert free[0] == 0.0 and free[1] > 0.0 and free[2] > 0.0
+    free = clearance(rear_left, ks, hw, fx, evade.body)
+    assert free[2] == 0.0 and free[1] > 0.0 and free[0] > 0.0
+    assert np.all(clearance(far_left, ks, hw, fx, evade.body) > 0.0)
+
+
+def test_a_crab_towards_an_obstacle_beside_the_body_is_blocked():
+    from undergrowth.control.behaviours import crab_clearance
+
+    evade = EvadeCritical(V)
+    rear_x, hw, margin, _ = evade.body
+    crabs = np.radians([20.0, -20.0])
+    beside_right = np.array([[rear_x + 0.3, -(hw + 0.5 * margin)]])
+    without = crab_clearance(beside_right, crabs, hw, V.front_x)
+    assert np.all(without > 0.0)  # the plain corridor ahead does not see it
+    free = crab_clearance(beside_right, crabs, hw, V.front_x, evade.body)
+    assert free[1] == 0.0 and free[0] > 0.0

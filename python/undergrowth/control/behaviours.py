@@ -167,9 +167,11 @@ def clearance(
     points: np.ndarray, curvature: Any, half_width: float, front_x: float, body: Any = None
 ) -> Any:
     """[m] free distance ahead of the bumper along the arc (inf if nothing blocks it); an
-    array of curvatures gives an array. body: (rear_x, half width, margin) [m] of the
-    footprint: a turn towards an obstacle beside the body closer than margin is blocked (0),
-    as the body's side would sweep into it."""
+    array of curvatures gives an array. body: (rear_x, half width, margin, pivot_x) [m] of
+    the footprint: the body turns about pivot_x (with RAVON's counter-phase steering the
+    middle between the axles), so beside the body closer than margin an obstacle ahead of the
+    pivot blocks (0) a turn towards it, and one behind the pivot a turn away from it: the
+    rear swings out of the turn and would sweep into it."""
     many = np.ndim(curvature) > 0
     if len(points) == 0:
         return np.full(np.shape(curvature), np.inf) if many else math.inf
@@ -178,12 +180,16 @@ def clearance(
     block = (lateral <= half_width) & (along > -front_x)
     free = np.where(block, np.maximum(along, 0.0), np.inf).min(axis=1)
     if body is not None:
-        rear_x, hw, margin = body
+        rear_x, hw, margin, pivot = body
         x, y = points[:, 0], points[:, 1]
         beside = (x >= rear_x) & (x <= front_x) & (np.abs(y) - hw < margin)
+        turn = np.sign(ks) * (np.abs(ks) > 0.05)
         for side in (1.0, -1.0):
-            if np.any(beside & (np.sign(y) == side)):
-                free = np.where(np.sign(ks) * (np.abs(ks) > 0.05) == side, 0.0, free)
+            near = beside & (np.sign(y) == side)
+            if np.any(near & (x >= pivot)):
+                free = np.where(turn == side, 0.0, free)
+            if np.any(near & (x < pivot)):
+                free = np.where(turn == -side, 0.0, free)
     return free if many else float(free[0])
 
 
@@ -196,10 +202,13 @@ def _arc_end(curvature: np.ndarray, crab: np.ndarray, length: np.ndarray):
     return x, y
 
 
-def crab_clearance(points: np.ndarray, crab: Any, half_width: float, front_x: float) -> Any:
+def crab_clearance(
+    points: np.ndarray, crab: Any, half_width: float, front_x: float, body: Any = None
+) -> Any:
     """[m] free distance ahead of the bumper when moving straight at crab angle(s) [rad]
     (parallel steering): the points turned by -crab about the bumper's middle, then the
-    straight corridor."""
+    straight corridor. body: as for :func:`clearance`; a crab towards an obstacle beside the
+    body closer than margin is blocked (0): the whole side moves into it."""
     crabs = np.atleast_1d(np.asarray(crab, dtype=float))
     out = np.full(len(crabs), np.inf)
     for k, b in enumerate(crabs):
@@ -207,6 +216,13 @@ def crab_clearance(points: np.ndarray, crab: Any, half_width: float, front_x: fl
         x, y = points[:, 0] - front_x, points[:, 1]
         turned = np.column_stack([c * x + s * y + front_x, -s * x + c * y])
         out[k] = clearance(turned, 0.0, half_width, front_x)
+    if body is not None and len(points):
+        rear_x, hw, margin = body[:3]
+        x, y = points[:, 0], points[:, 1]
+        beside = (x >= rear_x) & (x <= front_x) & (np.abs(y) - hw < margin)
+        for side in (1.0, -1.0):
+            if np.any(beside & (np.sign(y) == side)):
+                out = np.where(np.sign(crabs) * (np.abs(crabs) > 1e-3) == side, 0.0, out)
     return out if np.ndim(crab) > 0 else float(out[0])
 
 
@@ -228,10 +244,13 @@ class Behaviour(ABC):
         self.p = params if params is not None else ControlParams()
 
     @property
-    def body(self) -> tuple[float, float, float]:
-        """(rear x, half width, side margin) [m] of the footprint for turning checks."""
+    def body(self) -> tuple[float, float, float, float]:
+        """(rear x, half width, side margin, pivot x) [m] of the footprint for turning checks;
+        the pivot: midway between the axles (``vehicle.wheelbase``), about which the body
+        turns with counter-phase steering."""
         v = self.vehicle
-        return v.front_x - v.length, 0.5 * v.width, self.p.side_margin
+        pivot = -0.5 * (v.length - v.wheel_diameter)
+        return v.front_x - v.length, 0.5 * v.width, self.p.side_margin, pivot
 
     @property
     def half_width(self) -> float:
@@ -374,7 +393,7 @@ class EvadeCritical(Behaviour):
         for level, hw in enumerate(hws):
             body = self.body if level < len(hws) - 1 else None  # squeezing: sides brush
             free = np.concatenate([clearance(pts, curv[:nb], hw, fx, body),
-                                   crab_clearance(pts, self.crabs, hw, fx)])  # fmt: skip
+                                   crab_clearance(pts, self.crabs, hw, fx, body)])  # fmt: skip
             squeeze = level == len(hws) - 1
             if np.any(free >= need):
                 break

@@ -257,20 +257,24 @@ class GroundOnlyPerception(_Baseline):
 
 
 class TruthPerception(_Baseline):
-    """The world's truth map (0.2 m), every obstacle type at its nominal rating: vegetation
-    0.25, tactile 0.75, the critical types 1. Knows what no sensor sees (behind a trunk,
-    under grass), so a course it fails is a failure of the behaviours or of the course."""
+    """The world's truth map, every obstacle type at its nominal rating: vegetation 0.25,
+    tactile 0.75, the critical types 1. Knows what no sensor sees (behind a trunk, under
+    grass), so a course it fails is a failure of the behaviours or of the course. At the
+    collision referee's 0.1 m (``loop._Collisions``): a 0.2 m truth map samples its cells
+    more coarsely and misses branch tips that dip below robot height for a few cm, which the
+    referee then counts as a collision."""
 
     name = "truth"
     RATING = {1: 0.25, 2: 0.75, 3: 1.0, 4: 1.0, 6: 1.0, 7: 1.0}
 
     def __init__(self, config: Any, world: Any) -> None:
         super().__init__(config)
-        truth = world.truth_map(resolution=0.2)
+        res = 0.1
+        truth = world.truth_map(resolution=res)
         obstacle = truth.layers["obstacle"]
         rows, cols = np.nonzero(np.isin(obstacle, list(self.RATING)))
         x0, y0 = truth.origin
-        self.xy = np.column_stack([x0 + (cols + 0.5) * 0.2, y0 + (rows + 0.5) * 0.2])
+        self.xy = np.column_stack([x0 + (cols + 0.5) * res, y0 + (rows + 0.5) * res])
         self.types = obstacle[rows, cols].astype(np.uint8)
         self.ratings = np.array([self.RATING[int(o)] for o in self.types], np.float32)
 
