@@ -24,7 +24,7 @@ from undergrowth.config import Config
 from undergrowth.control.behaviours import Perception
 from undergrowth.control.network import Network
 from undergrowth.control.perception import make_perception
-from undergrowth.control.vehicle import ControlParams, Vehicle, VehicleState
+from undergrowth.control.vehicle import ControlParams, Vehicle, VehicleState, control_config
 
 __all__ = ["DriveResult", "PathSensor", "Router", "drive"]
 
@@ -231,8 +231,8 @@ def drive(
 
     wall = time.perf_counter()
     world = _world(scenario, config, seed)
-    cfg = (config if config is not None else world.config).copy()
     p = params if params is not None else ControlParams()
+    cfg = control_config(config if config is not None else world.config, p)
     s = sim.sensor(sensor)
     perception = make_perception(system, cfg, world)
     network = Network(cfg.vehicle, p)

@@ -29,7 +29,7 @@ import numpy as np
 
 from undergrowth.config import Config
 
-__all__ = ["ControlParams", "Vehicle", "VehicleState", "wheelbase"]
+__all__ = ["ControlParams", "Vehicle", "VehicleState", "control_config", "wheelbase"]
 
 
 @dataclass
@@ -73,10 +73,34 @@ class ControlParams:
     # round the clearance up by up to a cell, which closed the forest trail's bush squeeze)
     route_corridor: float = 2.0  # [m] from the trail, free; beyond it the cost grows
     off_trail_cost: float = 2.0  # [per m] extra, reached route_corridor beyond the corridor
+    # the behaviours' virtual sensors: Config.sensors refined for control (``control_config``)
+    # [m] lane width of the front lanes and cell length of the side maps (the map's fields;
+    # the default 0.6 m lanes place a field 0.89 m beside the centre line at 0.6 m, in the
+    # corridor: the robot stopped before branches it would pass); 0 keeps Config.sensors
+    sensor_cell: float = 0.2
+    sensor_sector_deg: float = 2.5  # [deg] front polar sectors (10 deg: 0.26 m at 3 m); 0 keeps
     # bumper (python/undergrowth/sim/contact.py)
     bumper_travel: float = 0.10  # [m] spring travel of the bumper ahead of the footprint
     bumper_threshold: float = 0.04  # [m] deflection that reports a rigid contact
     mark_radius: float = 0.35  # [m] disc marked critical where the bumper met a rigid object
+
+
+def control_config(config: Config, params: ControlParams) -> Config:
+    """A copy of config whose virtual sensors (``Config.sensors``) have the resolution the
+    behaviours need (params.sensor_cell, params.sensor_sector_deg), over the same regions:
+    ``obstacle_points`` puts a sector's obstacle on its centre line, so a sector's width is
+    the error of every clearance the behaviours compute."""
+    cfg = config.copy()
+    s, v = cfg.sensors, cfg.vehicle
+    if params.sensor_cell > 0.0:
+        lanes = max(1, round(s.lanes * s.lane_width / params.sensor_cell))
+        s.lanes = min(64, lanes + (1 - lanes % 2))  # odd: a lane straight ahead
+        s.lane_width = config.sensors.lanes * config.sensors.lane_width / s.lanes
+        s.side_cells = min(64, max(1, math.ceil(v.length / params.sensor_cell - 1e-9)))
+    if params.sensor_sector_deg > 0.0:
+        n = max(1, round(s.polar_fov_deg / params.sensor_sector_deg))
+        s.polar_sector_deg = s.polar_fov_deg / n
+    return cfg
 
 
 def wheelbase(config: Config) -> float:
