@@ -234,6 +234,7 @@ struct ClusterParams {
     double eps_per_metre = 0.02;  ///< [m/m] growth of the radius with range (polar sampling).
     double eps_beams = 2.5;       ///< [beam gaps] the radius spans at least this many beam gaps.
     int min_points = 2;           ///< DBSCAN minPts: a lone return is noise (dust, rain).
+    double trunk_reach = 0.3;     ///< [m] a tree's low returns this near its trunk are trunk.
 
     template <class Self, class F>
     static void Fields(Self& p, F&& f) {
@@ -247,6 +248,11 @@ struct ClusterParams {
         f(p.min_points,
           Between("min_points", "", "DBSCAN minPts; smaller groups are noise (dust, rain)", 1.0,
                   1000.0));
+        f(p.trunk_reach,
+          NonNegative("trunk_reach", "m",
+                      "a tree cluster's returns below half the vehicle's height farther than this "
+                      "along the column from its trunk (its returns above) are ground cover "
+                      "chained to the trunk's base, judged as such, not INSURMOUNTABLE"));
     }
 };
 

@@ -22,13 +22,22 @@ struct ClusterInfo {
     int flexible = 0;     // of which showed penetration
     float e_min = 10.0F;  // [rad] elevation span of its NEAR and FAR returns
     float e_max = -10.0F;
+    float trunk_min = 1e30F;  // [m] extent along the column of its trunk (see TypeOf)
+    float trunk_max = -1e30F;
     int passed = 0;         // ground returns of beams within the span, beyond its front
     bool permeable = true;  // beam permeability test (or too small to judge)
 };
 
-Obstacle TypeOf(const ClusterInfo& c, std::uint8_t flags, PointClass cls, const AnalysisParams& a) {
+Obstacle TypeOf(const ClusterInfo& c, std::uint8_t flags, PointClass cls, float s, float height,
+                const AnalysisParams& a) {
     if (cls == PointClass::kSky) return Obstacle::kHarmlessOverhang;
-    if (c.far && c.ground_contact && c.sky) return Obstacle::kInsurmountable;
+    // A tree: its trunk (its returns between half the robot's height and SKY, which grass
+    // does not reach) and what touches it. Lower returns farther along the column than
+    // trunk_reach from the trunk are the grass or scrub around its base that DBSCAN chained
+    // to it; they are judged as any structure on the ground below.
+    const bool off_trunk = height < a.trunk_from &&
+                           (s < c.trunk_min - a.trunk_reach || s > c.trunk_max + a.trunk_reach);
+    if (c.far && c.ground_contact && c.sky && !off_trunk) return Obstacle::kInsurmountable;
     // Standalone or sky-touching: overhanging, unless it reaches below the bumper's top edge,
     // where the bumper meets it and may test it like anything standing on the ground.
     if (c.far && !c.ground_contact && c.d_min > a.bumper_top) return Obstacle::kOverhanging;
@@ -139,6 +148,10 @@ std::vector<ClusterInfo> Describe(const ColumnData& col, const AnalysisParams& a
         } else {
             c.far = true;
             c.sky |= fills_fov && col.elevation[i] >= fov_top;
+            if (col.height[i] >= a.trunk_from) {
+                c.trunk_min = std::min(c.trunk_min, col.p[i].s);
+                c.trunk_max = std::max(c.trunk_max, col.p[i].s);
+            }
         }
         ++c.judged;
         c.s_min = std::min(c.s_min, col.p[i].s);
@@ -171,7 +184,7 @@ int ClusterAndJudge(ColumnData* col, const AnalysisParams& a) {
     for (std::size_t i = 0; i < col->size(); ++i) {
         if (col->cluster[i] < 0) continue;
         const ClusterInfo& c = info[static_cast<std::size_t>(col->cluster[i])];
-        col->obstacle[i] = TypeOf(c, col->flags[i], col->cls[i], a);
+        col->obstacle[i] = TypeOf(c, col->flags[i], col->cls[i], col->p[i].s, col->height[i], a);
     }
     // V-C verdicts override the cluster rules; negative regions get clusters of their own.
     std::int32_t next = clusters;

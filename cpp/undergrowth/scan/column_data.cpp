@@ -39,6 +39,8 @@ AnalysisParams AnalysisParams::From(const Config& c) {
     a.eps_per_metre = static_cast<float>(c.cluster.eps_per_metre);
     a.eps_beams = static_cast<float>(c.cluster.eps_beams);
     a.min_points = c.cluster.min_points;
+    a.trunk_reach = static_cast<float>(c.cluster.trunk_reach);
+    a.trunk_from = static_cast<float>(0.5 * c.vehicle.height);
     a.roughness_ref = static_cast<float>(c.rating.roughness_ref);
     return a;
 }

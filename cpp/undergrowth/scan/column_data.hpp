@@ -43,6 +43,8 @@ struct AnalysisParams {
     float eps_per_metre = 0.02F;
     float eps_beams = 2.5F;
     int min_points = 2;
+    float trunk_reach = 0.3F;  ///< [m]
+    float trunk_from = 1.0F;   ///< [m] half the vehicle's height: a tree's returns above are trunk
     float roughness_ref = 0.1F;  ///< [m]
 
     static AnalysisParams From(const Config& c);

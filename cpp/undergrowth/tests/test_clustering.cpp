@@ -20,6 +20,36 @@ TEST(Clustering, TrunkUnderCanopyIsInsurmountable) {
     }
 }
 
+// Grass up to a trunk's base chains to the trunk in DBSCAN; the tree rule then made every
+// grass return of the chain INSURMOUNTABLE, a wall of false critical fields across a meadow
+// under a tree. Only returns within cluster.trunk_reach of the trunk (its returns above half
+// the robot's height) are the tree.
+TEST(Clustering, GrassChainedToATrunksBaseIsNotTheTree) {
+    Scene2D scene = FlatScene();
+    scene.Volume(0.6, 3.1, 0.0, 0.6, 3.0, 2);  // dense 0.6 m grass up to the trunk
+    scene.Box(3.0, 3.4, 0.0, 8.0, 4);          // trunk 2.5 m ahead of the sensor
+    scene.Volume(0.0, 6.5, 3.0, 7.0, 1.5, 5);  // canopy from 3 m up, over the robot
+    auto grass_critical = [](const Seen& seen) {
+        int n = 0;
+        for (std::size_t i = 0; i < seen.beams.size(); ++i) {
+            n += seen.beams[i].tag == 2 && seen.beams[i].s < 2.5 && seen.result.critical[i] != 0;
+        }
+        return n;
+    };
+    Config chained;
+    chained.cluster.trunk_reach = 100.0;  // the whole cluster is the tree, as before the rule
+    int before = 0;
+    int after = 0;
+    for (std::uint32_t seed = 1; seed <= 6; ++seed) {
+        const Seen seen = Look(scene, Lms291Beams(), seed);
+        EXPECT_GE(seen.Share(4, Obstacle::kInsurmountable, 0.7, 1.9), 0.9) << "seed " << seed;
+        after += grass_critical(seen);
+        before += grass_critical(Look(scene, Lms291Beams(), seed, chained));
+    }
+    EXPECT_GT(before, 0);  // the scene does chain grass to the trunk
+    EXPECT_EQ(after, 0);
+}
+
 TEST(Clustering, BranchAtBodyHeightOverhangsAndAboveTheRobotIsHarmless) {
     Scene2D low = FlatScene();
     low.Box(6.0, 6.12, 1.15, 0.12, 6);  // branch crossing at 1.2 m
