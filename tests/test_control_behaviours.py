@@ -112,7 +112,16 @@ def test_slow_down_for_vegetation_ahead_only():
 def test_tactile_creep_for_a_solid_rated_half_or_more_close_ahead():
     creep = TactileCreep(V)
     assert creep.evaluate(perceive((1.0, 0.0, 2, 0.7))).a == 1.0
-    assert creep.evaluate(perceive((1.0, 0.0, 2, 0.7))).u.speed == V.creep_speed
+    # at the bumper: creep speed; farther: braking at creep_decel reaches it at the bumper
+    p = creep.p
+    at_bumper = V.front_x + p.bumper_travel + creep.FIELD_HALF
+    assert creep.evaluate(perceive((at_bumper, 0.0, 2, 0.7))).u.speed == pytest.approx(
+        V.creep_speed, abs=1e-3
+    )
+    far = creep.evaluate(perceive((1.0, 0.0, 2, 0.7))).u.speed
+    gap = 1.0 - at_bumper
+    assert far == pytest.approx(math.sqrt(V.creep_speed**2 + 2 * p.creep_decel * gap), abs=1e-3)
+    assert V.creep_speed < far < 1.0
     assert creep.evaluate(perceive((1.0, 0.0, 1, 0.3))).a == 0.0  # rated < 0.5: slow only
     assert creep.evaluate(perceive((5.0, 0.0, 2, 0.7))).a == 0.0  # still far
 
@@ -134,6 +143,21 @@ def test_evade_turns_away_from_a_critical_obstacle_and_stop_holds_when_too_close
 class _Bumper:
     def __init__(self, rigid):
         self.rigid, self.deflection, self.point = rigid, 0.08 if rigid else 0.0, (1.0, 0.0)
+
+
+def test_creep_pushes_on_at_probe_speed_while_the_bumper_meets_only_vegetation():
+    from undergrowth.sim.contact import BumperReading
+
+    creep = TactileCreep(V)
+    at_bumper = V.front_x + creep.p.bumper_travel
+    soft = BumperReading(0.01, False, (at_bumper, 0.0), "bush", True)
+    hard = BumperReading(0.06, True, (at_bumper, 0.0), "rock", False)
+    obstacle = (at_bumper, 0.0, 2, 0.75)
+    assert creep.evaluate(perceive(obstacle, bumper=soft)).u.speed == creep.p.probe_speed
+    assert creep.evaluate(perceive(obstacle, bumper=hard)).u.speed == pytest.approx(
+        V.creep_speed, abs=1e-3
+    )
+    assert creep.evaluate(perceive(obstacle)).u.speed == pytest.approx(V.creep_speed, abs=1e-3)
 
 
 def test_back_off_on_a_rigid_contact_inhibits_the_rest_and_asks_for_a_mark():

@@ -314,21 +314,34 @@ class SlowDown(Behaviour):
 
 
 class TactileCreep(Behaviour):
-    """A solid or dense obstacle rated >= 0.5 (not critical) close ahead: creep at
-    vehicle.creep_speed so the bumper can test it (paper Sec. III)."""
+    """A solid or dense obstacle rated >= 0.5 (not critical) within creep_distance ahead:
+    creep so the bumper can test it (paper Sec. III). The bumper meets it at
+    vehicle.creep_speed; farther off the speed is that from which braking at creep_decel
+    reaches creep_speed at the bumper (its spring travel ahead of the footprint, less a
+    field's half width, 0.1 m, for where in its field the obstacle stands). While the bumper
+    is pushed only by yielding vegetation (deflected, not rigid), the test has answered:
+    probe_speed."""
 
     name = "tactile_creep"
     limits_speed = True
+    FIELD_HALF = 0.1  # [m] half a map field: the obstacle may stand anywhere in its field
 
-    def stimulation(self, p: Perception) -> float:
+    def _distance(self, p: Perception) -> float:
         pts = p.points(False, self.vehicle)
         pts = pts[(pts[:, 2] >= 0.5) & (pts[:, 2] < 1.0)] if len(pts) else pts
         hw = 0.5 * self.vehicle.width
-        d = path_clearance(pts, p.curvature, p.crab, hw, self.vehicle.front_x)
-        return 1.0 if d <= self.p.creep_distance else 0.0
+        return path_clearance(pts, p.curvature, p.crab, hw, self.vehicle.front_x)
+
+    def stimulation(self, p: Perception) -> float:
+        return 1.0 if self._distance(p) <= self.p.creep_distance else 0.0
 
     def output(self, p: Perception) -> Command:
-        return Command(self.vehicle.creep_speed, 0.0)
+        creep = self.vehicle.creep_speed
+        b = p.bumper
+        if b is not None and not b.rigid and getattr(b, "deflection", 0.0) > 0.0:
+            return Command(max(creep, self.p.probe_speed), 0.0)
+        gap = max(self._distance(p) - self.p.bumper_travel - self.FIELD_HALF, 0.0)
+        return Command(math.sqrt(creep * creep + 2.0 * self.p.creep_decel * gap), 0.0)
 
 
 class StopCritical(Behaviour):

@@ -46,6 +46,11 @@ class ControlParams:
     slow_speed: float = 1.0  # [m/s] near obstacles rated < 0.5 (traversable at reduced speed)
     slow_distance: float = 4.0  # [m] obstacles this close to the footprint slow the robot
     creep_distance: float = 0.7  # [m] tactile obstacles (rating >= 0.5) this close: creep
+    # [m/s^2] creeping up to a tactile obstacle: at most the speed from which this braking
+    # reaches vehicle.creep_speed where the bumper meets it (creeping all of creep_distance at
+    # 0.05 m/s took 12 s per obstacle, most of a drive through tactile grass)
+    creep_decel: float = 0.5
+    probe_speed: float = 0.3  # [m/s] pushing on while the bumper meets only yielding vegetation
     evade_distance: float = 6.0  # [m] critical obstacles this close in the corridor: evade
     evade_free: float = 2.5  # [m] an arc free this far is a way out
     stop_margin: float = 0.35  # [m] stop this far before a critical obstacle (plus braking)
