@@ -83,7 +83,10 @@ class ControlParams:
     # the default 0.6 m lanes place a field 0.89 m beside the centre line at 0.6 m, in the
     # corridor: the robot stopped before branches it would pass); 0 keeps Config.sensors
     sensor_cell: float = 0.2
-    sensor_sector_deg: float = 2.5  # [deg] front polar sectors (10 deg: 0.26 m at 3 m); 0 keeps
+    # [deg] front polar sectors; 0 keeps Config.sensors' 10 deg (0.26 m wide at 3 m). 2.5 deg
+    # stalled the forest trail before its bush squeeze: each finer sector reports its own
+    # nearest field, so the fringes behind the nearest ones close the way (docs/control.md)
+    sensor_sector_deg: float = 0.0
     # bumper (python/undergrowth/sim/contact.py)
     bumper_travel: float = 0.10  # [m] spring travel of the bumper ahead of the footprint
     bumper_threshold: float = 0.04  # [m] deflection that reports a rigid contact
