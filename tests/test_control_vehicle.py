@@ -136,3 +136,24 @@ def test_bumper_deflects_a_lot_against_rigid_objects_and_little_against_vegetati
     for y in (4.0, -4.0):  # pushed deep into the bush, into the grass
         soft = bumper.query(world.vehicle_pose(6.0 - front, y, 0.0))
         assert soft.flexible and 0.0 < soft.deflection < p.bumper_threshold and not soft.rigid
+
+
+def test_control_config_refines_the_virtual_sensors_over_the_same_regions():
+    from undergrowth.control.vehicle import control_config
+    from undergrowth.pipeline import Pipeline
+
+    base = ug.Config()
+    fine = control_config(base, ControlParams())
+    s, b = fine.sensors, base.sensors
+    assert s.lanes % 2 == 1 and s.lanes > b.lanes  # a lane straight ahead, finer
+    assert s.lanes * s.lane_width == pytest.approx(b.lanes * b.lane_width)  # same width
+    assert s.lane_width == pytest.approx(0.2, abs=0.02)
+    assert base.vehicle.length / s.side_cells <= 0.2 + 1e-9
+    assert s.polar_sector_deg == b.polar_sector_deg  # the default keeps the polar sectors
+    assert b.lane_width == 0.6  # the caller's configuration is not touched
+    lanes = {r.name: r for r in Pipeline(fine).regions}["lanes"]
+    assert lanes.ny == s.lanes
+    polar = control_config(base, ControlParams(sensor_sector_deg=2.5)).sensors
+    assert polar.polar_sector_deg == pytest.approx(2.5)
+    kept = control_config(base, ControlParams(sensor_cell=0.0)).sensors
+    assert (kept.lanes, kept.lane_width, kept.side_cells) == (b.lanes, b.lane_width, b.side_cells)
