@@ -180,9 +180,8 @@ def clearance(
     block = (lateral <= half_width) & (along > -front_x)
     free = np.where(block, np.maximum(along, 0.0), np.inf).min(axis=1)
     if body is not None:
-        rear_x, hw, margin, pivot = body
-        x, y = points[:, 0], points[:, 1]
-        beside = (x >= rear_x) & (x <= front_x) & (np.abs(y) - hw < margin)
+        pivot = body[3]
+        x, y, beside = _beside(points, body, front_x)
         turn = np.sign(ks) * (np.abs(ks) > 0.05)
         for side in (1.0, -1.0):
             near = beside & (np.sign(y) == side)
@@ -191,6 +190,13 @@ def clearance(
             if np.any(near & (x < pivot)):
                 free = np.where(turn == -side, 0.0, free)
     return free if many else float(free[0])
+
+
+def _beside(points: np.ndarray, body: Any, front_x: float):
+    """(x, y, mask) of the points beside the footprint closer than body's margin."""
+    rear_x, hw, margin = body[:3]
+    x, y = points[:, 0], points[:, 1]
+    return x, y, (x >= rear_x) & (x <= front_x) & (np.abs(y) - hw < margin)
 
 
 def _arc_end(curvature: np.ndarray, crab: np.ndarray, length: np.ndarray):
@@ -217,9 +223,7 @@ def crab_clearance(
         turned = np.column_stack([c * x + s * y + front_x, -s * x + c * y])
         out[k] = clearance(turned, 0.0, half_width, front_x)
     if body is not None and len(points):
-        rear_x, hw, margin = body[:3]
-        x, y = points[:, 0], points[:, 1]
-        beside = (x >= rear_x) & (x <= front_x) & (np.abs(y) - hw < margin)
+        _, y, beside = _beside(points, body, front_x)
         for side in (1.0, -1.0):
             if np.any(beside & (np.sign(y) == side)):
                 out = np.where(np.sign(crabs) * (np.abs(crabs) > 1e-3) == side, 0.0, out)

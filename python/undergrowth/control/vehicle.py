@@ -102,7 +102,7 @@ def control_config(config: Config, params: ControlParams) -> Config:
     s, v = cfg.sensors, cfg.vehicle
     if params.sensor_cell > 0.0:
         lanes = max(1, round(s.lanes * s.lane_width / params.sensor_cell))
-        s.lanes = min(64, lanes + (1 - lanes % 2))  # odd: a lane straight ahead
+        s.lanes = min(63, lanes + (1 - lanes % 2))  # odd: a lane straight ahead (at most 64)
         s.lane_width = config.sensors.lanes * config.sensors.lane_width / s.lanes
         s.side_cells = min(64, max(1, math.ceil(v.length / params.sensor_cell - 1e-9)))
     if params.sensor_sector_deg > 0.0:
