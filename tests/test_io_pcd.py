@@ -158,6 +158,7 @@ def _pcd_text(**overrides) -> str:
         ({"WIDTH": None}, "1 2 3\n4 5 6\n", "no WIDTH line"),
         ({"FIELDS": "x y w"}, "1 2 3\n4 5 6\n", "lack x, y and z"),
         ({}, "1 2 3\n4 five 6\n", "no number"),
+        ({"COUNT": "1 1 " + "1" + "0" * 30}, "1 2 3\n", "bytes per point"),  # found by fuzzing
     ],
 )
 def test_bad_headers_and_bodies_name_the_file_and_the_fault(tmp_path, overrides, body, message):

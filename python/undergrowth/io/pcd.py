@@ -38,6 +38,7 @@ _TYPES = {("F", 4): "f4", ("F", 8): "f8"}
 _TYPES.update({("U", s): f"u{s}" for s in (1, 2, 4, 8)})
 _TYPES.update({("I", s): f"i{s}" for s in (1, 2, 4, 8)})
 _DATA = ("ascii", "binary", "binary_compressed")
+_MAX_RECORD = 1 << 20  # [bytes] per point; a larger SIZE x COUNT is a corrupt header
 _MAX_HEADER = 64 * 1024  # bytes: a header longer than this is not a PCD header
 
 
@@ -119,6 +120,12 @@ def parse_header(raw: bytes, path: Path) -> tuple[PcdHeader, int]:
             raise DataError(f"{path}: field {name!r} has unknown TYPE {typ!r} (F, U or I)")
     if any(c < 1 for c in counts):
         raise DataError(f"{path}: COUNT {' '.join(map(str, counts))} has an entry below 1")
+    record = sum(size * count for size, count in zip(sizes, counts, strict=True))
+    if record > _MAX_RECORD:
+        raise DataError(
+            f"{path}: SIZE x COUNT gives {record} bytes per point, more than {_MAX_RECORD}; "
+            "a corrupt header"
+        )
     width = _count(keys, "WIDTH", path, None)
     height = _count(keys, "HEIGHT", path, 1)
     points = _count(keys, "POINTS", path, width * height)
