@@ -47,21 +47,18 @@ Obstacle TypeOf(const ClusterInfo& c, std::uint8_t flags, PointClass cls, float 
     return flexible ? Obstacle::kVegetation : Obstacle::kTactile;
 }
 
-// True if a GROUND return lies within point i's neighbourhood.
-bool TouchesGround(const ColumnData& col, std::size_t i) {
+// True if a GROUND return lies within point i's neighbourhood; `ground` holds the GROUND
+// returns' indices, ascending (so ascending in s).
+bool TouchesGround(const ColumnData& col, const std::vector<std::uint32_t>& ground, std::size_t i) {
     const PlanePoint c = col.p[i];
     const Radius e = col.radius[i];
-    auto touches = [&](std::size_t k) {
-        if (col.cls[k] != PointClass::kGround) return false;
-        const float ds = (col.p[k].s - c.s) / e.s;
-        const float dz = (col.p[k].z - c.z) / e.eps;
-        return ds * ds + dz * dz <= 1.0F;
-    };
-    for (std::size_t k = i; k-- > 0 && c.s - col.p[k].s <= e.s;) {
-        if (touches(k)) return true;
-    }
-    for (std::size_t k = i + 1; k < col.size() && col.p[k].s - c.s <= e.s; ++k) {
-        if (touches(k)) return true;
+    const float reach = 1.001F * e.s;  // the ellipse test below decides
+    auto it = std::lower_bound(ground.begin(), ground.end(), c.s - reach,
+                               [&col](std::uint32_t k, float v) { return col.p[k].s < v; });
+    for (; it != ground.end() && col.p[*it].s <= c.s + reach; ++it) {
+        const float ds = (col.p[*it].s - c.s) / e.s;
+        const float dz = (col.p[*it].z - c.z) / e.eps;
+        if (ds * ds + dz * dz <= 1.0F) return true;
     }
     return false;
 }
@@ -133,9 +130,13 @@ std::vector<ClusterInfo> Describe(const ColumnData& col, const AnalysisParams& a
     // counts as touching the sky (a trunk seen by an HDL-64, whose top beam is +2 deg). Only a
     // return above the horizon can be the top of the field of view: every sensor model looks at
     // least that high, so the beams above a lower top return saw nothing.
-    const float top = *std::max_element(col.elevation.begin(), col.elevation.end());
+    const float top = col.top_elevation;
     const float fov_top = top - 0.5F * col.SpacingAt(top);
     const bool fills_fov = top >= 0.0F && top < 1.2F;
+    std::vector<std::uint32_t> ground;
+    for (std::size_t i = 0; i < col.size(); ++i) {
+        if (col.cls[i] == PointClass::kGround) ground.push_back(static_cast<std::uint32_t>(i));
+    }
     for (std::size_t i = 0; i < col.size(); ++i) {
         if (col.cluster[i] < 0) continue;
         ClusterInfo& c = info[static_cast<std::size_t>(col.cluster[i])];
@@ -162,7 +163,7 @@ std::vector<ClusterInfo> Describe(const ColumnData& col, const AnalysisParams& a
         c.flexible += (col.flags[i] & kFlagFlexible) != 0 ? 1 : 0;
         c.e_min = std::min(c.e_min, col.elevation[i]);
         c.e_max = std::max(c.e_max, col.elevation[i]);
-        if (!c.ground_contact) c.ground_contact = TouchesGround(col, i);
+        if (!c.ground_contact) c.ground_contact = TouchesGround(col, ground, i);
     }
     for (std::size_t c = 0; c < info.size(); ++c) {
         ClusterInfo& ci = info[c];

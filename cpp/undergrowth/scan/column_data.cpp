@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "undergrowth/core/fast_math.hpp"
+#include "undergrowth/core/radix_sort.hpp"
 
 namespace undergrowth::scan {
 
@@ -56,7 +57,11 @@ void ColumnData::ResetPerPoint() {
     rating.assign(n, 0.0F);
     windows.clear();
     elevation.resize(n);
-    for (std::size_t i = 0; i < n; ++i) elevation[i] = FastAtan2(p[i].z - sensor_z, p[i].s);
+    top_elevation = -std::numeric_limits<float>::infinity();
+    for (std::size_t i = 0; i < n; ++i) {
+        elevation[i] = FastAtan2(p[i].z - sensor_z, p[i].s);
+        top_elevation = std::max(top_elevation, elevation[i]);
+    }
 }
 
 void ColumnData::Classify(const ClassBands& bands) {
@@ -73,10 +78,42 @@ float ColumnData::SensorHeightOver(float s, float extrapolation) const {
     return sensor_z - profile.HeightAt(s, extrapolation);
 }
 
+void ColumnData::IndexBeams() {
+    const std::size_t m = beam_elevation.size();
+    beam_lut.clear();
+    beam_lut_for = 0;
+    if (m < 2) return;
+    const float e0 = beam_elevation.front();
+    const float range = beam_elevation.back() - e0;
+    if (!(range > 0.0F)) return;
+    const std::size_t bins = 4 * m;
+    beam_lut_e0 = e0;
+    beam_lut_scale = static_cast<float>(bins) / range;
+    beam_lut.resize(bins);
+    std::size_t k = 0;
+    for (std::size_t b = 0; b < bins; ++b) {
+        const float start = e0 + static_cast<float>(b) / beam_lut_scale;
+        while (k < m && beam_elevation[k] < start) ++k;
+        beam_lut[b] = static_cast<std::uint32_t>(k);
+    }
+    beam_lut_for = m;
+}
+
 float ColumnData::SpacingAt(float elevation) const {
     if (beam_elevation.empty()) return beam_spacing;
-    auto it = std::lower_bound(beam_elevation.begin(), beam_elevation.end(), elevation);
-    std::size_t k = static_cast<std::size_t>(it - beam_elevation.begin());
+    std::size_t k = 0;
+    if (beam_lut_for == beam_elevation.size() && !beam_lut.empty()) {
+        // The bin's guess, then exactly std::lower_bound's index whatever the rounding.
+        const float x = (elevation - beam_lut_e0) * beam_lut_scale;
+        const auto last = static_cast<float>(beam_lut.size() - 1);
+        const auto bin = static_cast<std::size_t>(x > 0.0F ? (x < last ? x : last) : 0.0F);
+        k = beam_lut[bin];
+        while (k > 0 && beam_elevation[k - 1] >= elevation) --k;
+        while (k < beam_elevation.size() && beam_elevation[k] < elevation) ++k;
+    } else {
+        auto it = std::lower_bound(beam_elevation.begin(), beam_elevation.end(), elevation);
+        k = static_cast<std::size_t>(it - beam_elevation.begin());
+    }
     if (k == beam_elevation.size() ||
         (k > 0 && elevation - beam_elevation[k - 1] < beam_elevation[k] - elevation)) {
         --k;
@@ -137,7 +174,7 @@ float EstimateBeamSpacing(ColumnData* col, float fallback) {
     constexpr float kMaxGap = 5.0F * 3.14159265F / 180.0F;
     std::vector<float>& e = col->scratch;
     e.assign(col->elevation.begin(), col->elevation.end());
-    std::sort(e.begin(), e.end());
+    RadixSortBy(&e, &col->sort_scratch, [](float v) { return FloatOrderKey(v); });
     // Distinct elevations (one per beam).
     std::vector<float>& beams = col->beam_elevation;
     beams.clear();
@@ -166,6 +203,7 @@ float EstimateBeamSpacing(ColumnData* col, float fallback) {
     for (float& g : gap) {
         if (g > 3.0F * median) g = median;  // an isolated return: fall back to the median
     }
+    col->IndexBeams();
     return median;
 }
 

@@ -76,9 +76,17 @@ struct ColumnData {
     std::vector<float> rating;
     GroundProfile profile;
     std::vector<RoughnessWindow> windows;
-    std::vector<float> scratch;                ///< reused by stages
-    std::vector<float> beam_elevation;         ///< [rad] distinct return elevations, ascending
-    std::vector<float> beam_gap;               ///< [rad] local spacing at each of them
+    float top_elevation = 0.0F;         ///< [rad] the highest return's, by ResetPerPoint
+    std::vector<float> scratch;         ///< reused by stages
+    std::vector<float> sort_scratch;    ///< reused by the radix sorts
+    std::vector<float> beam_elevation;  ///< [rad] distinct return elevations, ascending
+    std::vector<float> beam_gap;        ///< [rad] local spacing at each of them
+    /// Index of beam_elevation, lower_bound of each bin's start: SpacingAt's start guess. Built
+    /// by IndexBeams; SpacingAt ignores it unless it was built for the current beams.
+    std::vector<std::uint32_t> beam_lut;
+    float beam_lut_e0 = 0.0F;
+    float beam_lut_scale = 0.0F;               ///< [1/rad] bins per radian
+    std::size_t beam_lut_for = 0;              ///< beam_elevation.size() when it was built
     std::vector<std::uint32_t> index_scratch;  ///< reused by stages
     std::vector<std::uint32_t> queue_scratch;
     std::vector<std::uint32_t> neighbour_scratch;
@@ -105,6 +113,9 @@ struct ColumnData {
     /// [rad] the beams' spacing near elevation e: from the column's own returns when it was
     /// estimated (HDL-64 columns mix 1/3 and 1/2 degree), else the configured beam_spacing.
     float SpacingAt(float elevation) const;
+    /// Builds beam_lut for beam_elevation (about four bins per beam), so SpacingAt costs a
+    /// table look-up and a step or two instead of a binary search.
+    void IndexBeams();
     /// True when the ground around ground-level point i, from `before` [m] behind it to `after`
     /// [m] ahead (and up to the nearest returns beyond), was seen as densely as bare ground
     /// allows: no gap between neighbouring ground-level returns exceeds `beams` bare-ground beam

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "undergrowth/core/radix_sort.hpp"
 
 namespace undergrowth::scan {
 namespace {
@@ -110,9 +114,8 @@ void LinkGrazing(ColumnData* col, const std::vector<std::uint32_t>& members, For
     std::vector<std::uint32_t>& order = col->queue_scratch;  // member positions by elevation
     order.resize(members.size());
     for (std::size_t k = 0; k < members.size(); ++k) order[k] = static_cast<std::uint32_t>(k);
-    std::sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) {
-        return col->elevation[members[x]] < col->elevation[members[y]];
-    });
+    RadixSortBy(&order, &col->neighbour_scratch,
+                [&](std::uint32_t x) { return FloatOrderKey(col->elevation[members[x]]); });
     for (std::size_t k = 1; k < order.size(); ++k) {
         const std::uint32_t u = order[k - 1];
         const std::uint32_t v = order[k];
@@ -128,9 +131,205 @@ void LinkGrazing(ColumnData* col, const std::vector<std::uint32_t>& members, For
     }
 }
 
+// minPts <= 2, where every point is core and DBSCAN's clusters are the connected components
+// of "q lies in p's ellipse or p in q's". The members are binned into square cells whose
+// diagonal is below the smallest radius, so a cell's points are neighbours of each other and
+// join at once; a point then scans only the cells of its box whose component is not yet its
+// own, and stops at a cell's first neighbour. The components, and so the cluster ids, are
+// exactly those of the pairwise scan (a test holds the two equal), at a cost that no longer
+// grows with the square of a wall's returns.
+// Cluster ids by first appearance along s; points never linked are noise.
+int Number(const std::vector<std::uint32_t>& members, Forest* forest,
+           const std::vector<std::uint8_t>& linked, std::vector<std::int32_t>* id) {
+    std::vector<std::int32_t> root_id(members.size(), -1);
+    int clusters = 0;
+    for (std::size_t m = 0; m < members.size(); ++m) {
+        if (!linked[m]) continue;
+        std::int32_t& r = root_id[forest->Find(static_cast<std::uint32_t>(m))];
+        if (r < 0) r = clusters++;
+        (*id)[members[m]] = r;
+    }
+    return clusters;
+}
+
+class CellLinker {
+public:
+    // Returns false, having done nothing, when the cells would not fit their index.
+    bool Link(const ColumnData& col, const std::vector<std::uint32_t>& members, Forest* forest,
+              std::vector<std::uint8_t>* linked) {
+        const std::size_t n = members.size();
+        if (n < 2) return true;
+        float smallest = std::numeric_limits<float>::infinity();
+        float s0 = smallest;
+        float z0 = smallest;
+        float s1 = -smallest;
+        float z1 = -smallest;
+        for (std::uint32_t m : members) {
+            smallest = std::min({smallest, col.radius[m].s, col.radius[m].eps});
+            s0 = std::min(s0, col.p[m].s);
+            s1 = std::max(s1, col.p[m].s);
+            z0 = std::min(z0, col.p[m].z);
+            z1 = std::max(z1, col.p[m].z);
+        }
+        // A cell's diagonal stays below every radius, with a margin for rounding.
+        cell_ = static_cast<double>(smallest) * 0.7071 * 0.999;
+        // (Strips are indexed directly, so their number stays proportional to the points.)
+        const double strips_max = 8.0 * static_cast<double>(n) + 1024.0;
+        if (!(cell_ > 0.0) || (s1 - s0) / cell_ > strips_max || (z1 - z0) / cell_ > kMaxRow) {
+            return false;
+        }
+        inv_cell_ = 1.0 / cell_;
+        s0_ = s0;
+        z0_ = z0;
+        rows_ = static_cast<std::uint64_t>(Row(z1, z0_)) + 1;
+        entries_.resize(n);
+        for (std::size_t k = 0; k < n; ++k) {
+            const PlanePoint q = col.p[members[k]];
+            entries_[k] = {Pack(Row(q.s, s0_), Row(q.z, z0_)), static_cast<std::uint32_t>(k)};
+        }
+        // By key, ties by position (entries_ start in position order and the sorts are stable).
+        if (Pack(Row(s1, s0_), 0) + rows_ <= 0xffffffffULL) {
+            RadixSortBy(&entries_, &entry_scratch_,
+                        [](const Entry& x) { return static_cast<std::uint32_t>(x.key); });
+        } else {
+            std::stable_sort(entries_.begin(), entries_.end(),
+                             [](const Entry& x, const Entry& y) { return x.key < y.key; });
+        }
+        // Cells: runs of one key; each cell's points join its first.
+        cell_key_.clear();
+        cell_begin_.clear();
+        for (std::size_t k = 0; k < n; ++k) {
+            if (cell_key_.empty() || cell_key_.back() != entries_[k].key) {
+                cell_key_.push_back(entries_[k].key);
+                cell_begin_.push_back(k);
+            }
+        }
+        cell_begin_.push_back(n);
+        // The first cell of every strip (cells are sorted by strip, then row).
+        const auto strips = static_cast<std::size_t>(cell_key_.back() / rows_) + 1;
+        strip_first_.assign(strips + 1, cell_key_.size());
+        for (std::size_t c = cell_key_.size(); c-- > 0;) {
+            strip_first_[static_cast<std::size_t>(cell_key_[c] / rows_)] = c;
+        }
+        for (std::size_t k = strips; k-- > 0;) {
+            strip_first_[k] = std::min(strip_first_[k], strip_first_[k + 1]);
+        }
+        for (std::size_t c = 0; c + 1 < cell_begin_.size(); ++c) {
+            if (cell_begin_[c + 1] - cell_begin_[c] < 2) continue;
+            const std::uint32_t first = entries_[cell_begin_[c]].pos;
+            for (std::size_t k = cell_begin_[c]; k < cell_begin_[c + 1]; ++k) {
+                forest->Join(entries_[k].pos, first);
+                (*linked)[entries_[k].pos] = 1;
+            }
+        }
+        // Each cell scans the cells within its points' radii that are not yet in its component,
+        // testing its points against theirs until one pair links.
+        auto within = [](const PlanePoint& c, const Radius& e, const PlanePoint& q) {
+            const float ds = (q.s - c.s) / e.s;
+            const float dz = (q.z - c.z) / e.eps;
+            return ds * ds + dz * dz <= 1.0F;
+        };
+        const std::size_t cells = cell_key_.size();
+        for (std::size_t own = 0; own < cells; ++own) {
+            float s_lo = std::numeric_limits<float>::infinity();
+            float s_hi = -s_lo;
+            float z_lo = s_lo;
+            float z_hi = -s_lo;
+            for (std::size_t k = cell_begin_[own]; k < cell_begin_[own + 1]; ++k) {
+                const std::uint32_t i = members[entries_[k].pos];
+                const PlanePoint c = col.p[i];
+                const Radius e = col.radius[i];
+                s_lo = std::min(s_lo, c.s - e.s);
+                s_hi = std::max(s_hi, c.s + e.s);
+                z_lo = std::min(z_lo, c.z - e.eps);
+                z_hi = std::max(z_hi, c.z + e.eps);
+            }
+            const std::int64_t cs_lo = std::max<std::int64_t>(Row(s_lo, s0_), 0);
+            const std::int64_t cs_hi =
+                std::min<std::int64_t>(Row(s_hi, s0_), static_cast<std::int64_t>(strips) - 1);
+            const std::int64_t cz_lo = std::max<std::int64_t>(Row(z_lo, z0_), 0);
+            const std::int64_t cz_hi =
+                std::min<std::int64_t>(Row(z_hi, z0_), static_cast<std::int64_t>(rows_) - 1);
+            const std::uint32_t head = entries_[cell_begin_[own]].pos;
+            std::uint32_t mine = forest->Find(head);
+            for (std::int64_t cs = cs_lo; cs <= cs_hi; ++cs) {
+                const std::uint64_t hi = Pack(cs, cz_hi);
+                const auto strip = static_cast<std::size_t>(cs);
+                const auto strip_end =
+                    cell_key_.begin() + static_cast<std::ptrdiff_t>(strip_first_[strip + 1]);
+                auto it = std::lower_bound(
+                    cell_key_.begin() + static_cast<std::ptrdiff_t>(strip_first_[strip]), strip_end,
+                    Pack(cs, cz_lo));
+                for (; it != strip_end && *it <= hi; ++it) {
+                    const auto other = static_cast<std::size_t>(it - cell_key_.begin());
+                    if (other == own || mine == forest->Find(entries_[cell_begin_[other]].pos)) {
+                        continue;
+                    }
+                    if (LinkPair(col, members, own, other, within, forest, linked)) {
+                        mine = forest->Find(head);
+                    }
+                }
+            }
+        }
+        return true;
+    }
+
+private:
+    // Links the first pair of points of cells a and b that are neighbours, if any.
+    template <class Within>
+    bool LinkPair(const ColumnData& col, const std::vector<std::uint32_t>& members, std::size_t a,
+                  std::size_t b, Within within, Forest* forest,
+                  std::vector<std::uint8_t>* linked) const {
+        for (std::size_t j = cell_begin_[a]; j < cell_begin_[a + 1]; ++j) {
+            const std::uint32_t u = entries_[j].pos;
+            const PlanePoint pu = col.p[members[u]];
+            const Radius eu = col.radius[members[u]];
+            for (std::size_t k = cell_begin_[b]; k < cell_begin_[b + 1]; ++k) {
+                const std::uint32_t v = entries_[k].pos;
+                const PlanePoint pv = col.p[members[v]];
+                if (!within(pu, eu, pv) && !within(pv, col.radius[members[v]], pu)) continue;
+                forest->Join(u, v);
+                (*linked)[u] = (*linked)[v] = 1;
+                return true;
+            }
+        }
+        return false;
+    }
+
+    struct Entry {
+        std::uint64_t key;
+        std::uint32_t pos;
+    };
+    static constexpr std::int64_t kMaxRow = (std::int64_t{1} << 30) - 1;
+    // The cell row of v; below the origin it is -1 (an empty row), far beyond it kMaxRow + 1.
+    std::int64_t Row(float v, double origin) const {
+        const double r = std::floor((static_cast<double>(v) - origin) * inv_cell_);
+        return static_cast<std::int64_t>(std::clamp(r, -1.0, static_cast<double>(kMaxRow + 1)));
+    }
+    // Cells ordered by strip, then row; cz within [0, rows_).
+    std::uint64_t Pack(std::int64_t cs, std::int64_t cz) const {
+        return static_cast<std::uint64_t>(cs) * rows_ + static_cast<std::uint64_t>(cz);
+    }
+
+    double cell_ = 1.0;
+    double inv_cell_ = 1.0;
+    std::uint64_t rows_ = 1;  // cell rows across the column's z range
+    double s0_ = 0.0;
+    double z0_ = 0.0;
+    std::vector<Entry> entries_;
+    std::vector<Entry> entry_scratch_;
+    std::vector<std::uint64_t> cell_key_;
+    std::vector<std::size_t> cell_begin_;
+    std::vector<std::size_t> strip_first_;
+};
+
 }  // namespace
 
 int RangeDbscan(ColumnData* col, const AnalysisParams& a) {
+    return RangeDbscan(col, a, DbscanMethod::kAuto);
+}
+
+int RangeDbscan(ColumnData* col, const AnalysisParams& a, DbscanMethod method) {
     std::vector<std::int32_t>& id = col->cluster;
     std::fill(id.begin(), id.end(), -1);
     col->radius.resize(col->size());
@@ -141,9 +340,19 @@ int RangeDbscan(ColumnData* col, const AnalysisParams& a) {
         members.push_back(static_cast<std::uint32_t>(i));
         col->radius[i] = RadiusOf(*col, i, a);
     }
+    const std::size_t n = members.size();
+    Forest forest;
+    forest.Reset(n);
+    std::vector<std::uint8_t>& linked = col->byte_scratch;
+    linked.assign(n, 0);
+    thread_local CellLinker linker;
+    if (method == DbscanMethod::kAuto && a.min_points <= 2 &&
+        linker.Link(*col, members, &forest, &linked)) {
+        LinkGrazing(col, members, &forest, &linked);
+        return Number(members, &forest, linked, &id);
+    }
     StripIndex index;
     index.Build(*col, members, a.eps_min);
-    const std::size_t n = members.size();
     // Core points have min_points - 1 neighbours; with min_points <= 2 every linked point is.
     std::vector<std::uint8_t> core(n, 1);
     if (a.min_points > 2) {
@@ -153,10 +362,6 @@ int RangeDbscan(ColumnData* col, const AnalysisParams& a) {
             core[m] = count >= a.min_points ? 1 : 0;
         }
     }
-    Forest forest;
-    forest.Reset(n);
-    std::vector<std::uint8_t>& linked = col->byte_scratch;
-    linked.assign(n, 0);
     for (std::size_t m = 0; m < n; ++m) {
         if (!core[m]) continue;
         ForNeighbours(*col, members, index, m, [&](std::uint32_t k) {
@@ -166,16 +371,7 @@ int RangeDbscan(ColumnData* col, const AnalysisParams& a) {
         });
     }
     LinkGrazing(col, members, &forest, &linked);
-    // Cluster ids by first appearance along s; points never linked are noise.
-    std::vector<std::int32_t> root_id(n, -1);
-    int clusters = 0;
-    for (std::size_t m = 0; m < n; ++m) {
-        if (!linked[m]) continue;
-        std::int32_t& r = root_id[forest.Find(static_cast<std::uint32_t>(m))];
-        if (r < 0) r = clusters++;
-        id[members[m]] = r;
-    }
-    return clusters;
+    return Number(members, &forest, linked, &id);
 }
 
 }  // namespace undergrowth::scan

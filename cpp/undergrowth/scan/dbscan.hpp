@@ -18,4 +18,10 @@ Radius RadiusOf(const ColumnData& col, std::size_t i, const AnalysisParams& a);
 /// (-1 for noise and for points not clustered) and col->radius; returns the number of clusters.
 int RangeDbscan(ColumnData* col, const AnalysisParams& a);
 
+/// How RangeDbscan finds the neighbours. kAuto links cells of points at once when
+/// cluster.min_points <= 2 (the default); kPairwise scans every point's neighbourhood, the
+/// reference the cell linking is tested against. Both give the same clusters.
+enum class DbscanMethod { kAuto, kPairwise };
+int RangeDbscan(ColumnData* col, const AnalysisParams& a, DbscanMethod method);
+
 }  // namespace undergrowth::scan

@@ -75,6 +75,7 @@ private:
     std::vector<Gathered> grouped_;
     std::vector<std::size_t> group_begin_;
     std::vector<Sorted> sorted_;
+    std::vector<Sorted> sort_scratch_;
     std::vector<double> dx_;
     std::vector<double> dy_;
     std::vector<std::int32_t> reps_;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "undergrowth/core/fast_math.hpp"
+
 namespace undergrowth::scan {
 namespace {
 
@@ -146,7 +148,9 @@ void FlagHoles(ColumnData* col, const AnalysisParams& a) {
     for (std::size_t b = 0; b < n; ++b) {
         if (col->IsAbove(b)) above_between = true;
         if (!col->IsGroundLevel(b)) continue;
-        if (prev >= 0 && !above_between) {
+        // The bare-ground gap is never negative, so a gap within d_neg needs no more thought.
+        if (prev >= 0 && !above_between &&
+            col->p[b].s - col->p[static_cast<std::size_t>(prev)].s > a.negative_length) {
             const auto e = static_cast<std::size_t>(prev);
             const PlanePoint edge = col->p[e];
             const PlanePoint far = col->p[b];
@@ -228,7 +232,7 @@ void ComputeRoughness(ColumnData* col, const AnalysisParams& a, std::int32_t col
             w.column = column;
             w.s_begin = w0;
             w.s_end = std::min(w1, stop);
-            w.slope = std::atan(line.b);
+            w.slope = FastAtan2(line.b, 1.0F);
             w.variance = variance;
             col->windows.push_back(w);
         }

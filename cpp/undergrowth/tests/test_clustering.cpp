@@ -1,7 +1,10 @@
 // Range-adaptive DBSCAN and the compatibility rules (paper Sec. V-D), and the rating.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <random>
 #include <set>
+#include <vector>
 
 #include "scene_helpers.hpp"
 #include "undergrowth/scan/dbscan.hpp"
@@ -132,6 +135,54 @@ TEST(Dbscan, LonePointIsNoiseAndPairsCluster) {
     EXPECT_EQ(scan::RangeDbscan(&col, a), 1);
     EXPECT_EQ(col.cluster[0], col.cluster[1]);
     EXPECT_EQ(col.cluster[2], -1);
+}
+
+}  // namespace
+}  // namespace undergrowth::testing
+
+namespace undergrowth::testing {
+namespace {
+
+// The cell linking must give exactly the pairwise scan's clusters: the same ids for every
+// point, over columns of walls, clumps, scattered returns and far sparse points.
+TEST(Dbscan, CellLinkingEqualsThePairwiseScan) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(0.0F, 1.0F);
+    const auto a = scan::AnalysisParams::From(Config());
+    for (int trial = 0; trial < 300; ++trial) {
+        scan::ColumnData col;
+        col.sensor_z = 1.0F + 1.5F * u(rng);
+        col.beam_spacing = 0.002F + 0.02F * u(rng);
+        std::vector<PlanePoint> p;
+        const int parts = 1 + static_cast<int>(u(rng) * 6);
+        for (int k = 0; k < parts; ++k) {
+            const float s = 0.5F + 40.0F * u(rng);
+            const float z = -0.5F + 3.0F * u(rng);
+            const int count = 1 + static_cast<int>(u(rng) * 60);
+            const int shape = static_cast<int>(u(rng) * 3);
+            for (int j = 0; j < count; ++j) {
+                if (shape == 0) {  // a wall: one s, rising z
+                    p.push_back({s + 0.01F * u(rng), z + 0.05F * j});
+                } else if (shape == 1) {  // a clump
+                    p.push_back({s + 0.6F * u(rng), z + 0.6F * u(rng)});
+                } else {  // scattered along the column
+                    p.push_back({s + 8.0F * u(rng), z + 2.0F * u(rng)});
+                }
+            }
+        }
+        std::sort(p.begin(), p.end(), [](const PlanePoint& x, const PlanePoint& y) {
+            return x.s != y.s ? x.s < y.s : x.z < y.z;
+        });
+        col.p = p;
+        col.ResetPerPoint();
+        for (auto& c : col.cls) c = u(rng) < 0.9F ? PointClass::kFarGround : PointClass::kGround;
+        const int fast = scan::RangeDbscan(&col, a, scan::DbscanMethod::kAuto);
+        const std::vector<std::int32_t> fast_id = col.cluster;
+        const int slow = scan::RangeDbscan(&col, a, scan::DbscanMethod::kPairwise);
+        ASSERT_EQ(fast, slow) << "trial " << trial;
+        ASSERT_EQ(fast_id, col.cluster) << "trial " << trial;
+        if (trial == 0) EXPECT_GT(fast, 0);
+    }
 }
 
 }  // namespace

@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "undergrowth/scan/column.hpp"
+#include "undergrowth/scan/column_data.hpp"
 
 namespace undergrowth::scan {
 namespace {
@@ -60,6 +63,42 @@ TEST(Column, FrameProjectsOntoTheDirection) {
     EXPECT_NEAR(f.dir_y, 1.0, 1e-12);
     EXPECT_NEAR(f.S(0.5, 3.0), 3.0, 1e-12);
     EXPECT_NEAR(f.S(9.0, 3.0), 3.0, 1e-12);  // lateral offset is ignored
+}
+
+// SpacingAt's table look-up must return what the binary search over the beams returns, for
+// every elevation: on a beam, between beams, at the midpoints, outside the fan.
+TEST(ColumnData, SpacingTableEqualsTheSearch) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(0.0F, 1.0F);
+    for (int trial = 0; trial < 100; ++trial) {
+        ColumnData col;
+        col.sensor_z = 1.7F;
+        const int beams = 4 + static_cast<int>(u(rng) * 120);
+        float e = -0.5F + 0.2F * u(rng);
+        for (int k = 0; k < beams; ++k) {
+            // Uneven fans: dense bands, sparse gaps, the HDL-64's two spacings.
+            e += (u(rng) < 0.2F ? 0.02F : 0.002F) * (0.5F + u(rng));
+            const float s = 5.0F + 20.0F * u(rng);
+            col.p.push_back({s, col.sensor_z + s * std::tan(e)});
+        }
+        col.ResetPerPoint();
+        EstimateBeamSpacing(&col, 0.01F);
+        ASSERT_FALSE(col.beam_lut.empty());
+        std::vector<float> queries = {-10.0F, 10.0F};
+        for (std::size_t k = 0; k < col.beam_elevation.size(); ++k) {
+            queries.push_back(col.beam_elevation[k]);
+            if (k > 0)
+                queries.push_back(0.5F * (col.beam_elevation[k - 1] + col.beam_elevation[k]));
+        }
+        for (int q = 0; q < 200; ++q) queries.push_back(-0.6F + 0.9F * u(rng));
+        std::vector<float> fast;
+        for (float q : queries) fast.push_back(col.SpacingAt(q));
+        col.beam_lut_for = 0;  // the search alone
+        for (std::size_t q = 0; q < queries.size(); ++q) {
+            ASSERT_EQ(fast[q], col.SpacingAt(queries[q]))
+                << "trial " << trial << " e " << queries[q];
+        }
+    }
 }
 
 }  // namespace

@@ -1,9 +1,14 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
+#include <utility>
+#include <vector>
 
 #include "undergrowth/core/fast_math.hpp"
+#include "undergrowth/core/radix_sort.hpp"
 
 namespace undergrowth {
 namespace {
@@ -29,6 +34,41 @@ TEST(FastMath, Atan2EdgeCases) {
     EXPECT_NEAR(FastAtan2(0.0F, -1.0F), 3.1415927F, 1e-6F);
     EXPECT_TRUE(std::isnan(FastAtan2(std::nanf(""), 1.0F)));
     EXPECT_TRUE(std::isnan(FastAtan2(1.0F, std::nanf(""))));
+}
+
+// The radix sort is stable and orders as std::stable_sort by the float: negatives, -0 == +0,
+// ties in input order, lengths on both sides of the small-input cut-over.
+TEST(RadixSort, EqualsStableSortByTheFloat) {
+    std::mt19937 rng(3);
+    for (int trial = 0; trial < 200; ++trial) {
+        const std::size_t n = static_cast<std::size_t>(rng() % 600);
+        std::vector<std::pair<float, int>> v(n);
+        std::uniform_int_distribution<int> pick(0, 5);
+        std::normal_distribution<float> g(0.0F, 30.0F);
+        for (std::size_t i = 0; i < n; ++i) {
+            const int kind = pick(rng);
+            const float x = kind == 0 ? 0.0F : kind == 1 ? -0.0F : kind == 2 ? 1.5F : g(rng);
+            v[i] = {x, static_cast<int>(i)};
+        }
+        std::vector<std::pair<float, int>> want = v;
+        std::stable_sort(want.begin(), want.end(),
+                         [](const auto& a, const auto& b) { return a.first < b.first; });
+        std::vector<std::pair<float, int>> scratch;
+        RadixSortBy(&v, &scratch, [](const auto& a) { return FloatOrderKey(a.first); });
+        ASSERT_EQ(v.size(), want.size());
+        for (std::size_t i = 0; i < n; ++i) {
+            ASSERT_EQ(v[i].second, want[i].second) << "trial " << trial << " at " << i;
+        }
+    }
+}
+
+TEST(RadixSort, KeysOrderAsTheFloats) {
+    const float inf = std::numeric_limits<float>::infinity();
+    const std::vector<float> ascending = {-inf, -1e30F, -2.0F, -1e-30F, 0.0F, 1e-30F, 3.0F, inf};
+    for (std::size_t i = 1; i < ascending.size(); ++i) {
+        EXPECT_LT(FloatOrderKey(ascending[i - 1]), FloatOrderKey(ascending[i]));
+    }
+    EXPECT_EQ(FloatOrderKey(-0.0F), FloatOrderKey(0.0F));
 }
 
 }  // namespace
