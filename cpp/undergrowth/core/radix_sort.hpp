@@ -56,3 +56,79 @@ void RadixSortBy(std::vector<T>* v, std::vector<T>* tmp, Key key) {
 }
 
 }  // namespace undergrowth
+
+namespace undergrowth {
+
+/// Sorts v by `less`, a strict weak order led by the float value(element): a two-pass radix sort
+/// by value quantised to 16 bits over its range, then insertion sort, which only has to order
+/// elements within one quantum of each other. Falls back to std::sort when the values are not
+/// finite or the fix-up would cost more than a few moves per element. The result is what
+/// std::stable_sort(v, less) gives.
+template <class T, class Value, class Less>
+void QuantisedSortBy(std::vector<T>* v, std::vector<T>* tmp, Value value, Less less) {
+    const std::size_t n = v->size();
+    if (n < 2) return;
+    float lo = value((*v)[0]);
+    float hi = lo;
+    for (const T& x : *v) {
+        const float f = value(x);
+        lo = f < lo ? f : lo;
+        hi = f > hi ? f : hi;
+    }
+    const double range = static_cast<double>(hi) - lo;
+    if (n < 48 || !(range > 0.0) || !(range < 1e30)) {
+        std::stable_sort(v->begin(), v->end(), less);
+        return;
+    }
+    // Two stable passes, low byte then high byte, each key computed once.
+    const float scale = static_cast<float>(65535.0 / range) * 0.99999F;
+    thread_local std::vector<std::uint16_t> key;
+    thread_local std::vector<std::uint16_t> key_tmp;
+    key.resize(n);
+    key_tmp.resize(n);
+    tmp->resize(n);
+    std::array<std::uint32_t, 256> low{};
+    std::array<std::uint32_t, 256> high{};
+    for (std::size_t i = 0; i < n; ++i) {
+        const float q = (value((*v)[i]) - lo) * scale;
+        const auto k = static_cast<std::uint16_t>(q > 0.0F ? (q < 65535.0F ? q : 65535.0F) : 0.0F);
+        key[i] = k;
+        ++low[k & 0xffU];
+        ++high[k >> 8U];
+    }
+    auto offsets = [](std::array<std::uint32_t, 256>* c) {
+        std::uint32_t sum = 0;
+        for (std::uint32_t& b : *c) {
+            const std::uint32_t here = b;
+            b = sum;
+            sum += here;
+        }
+    };
+    offsets(&low);
+    offsets(&high);
+    T* a = v->data();
+    T* b = tmp->data();
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t at = low[key[i] & 0xffU]++;
+        b[at] = a[i];
+        key_tmp[at] = key[i];
+    }
+    for (std::size_t i = 0; i < n; ++i) a[high[key_tmp[i] >> 8U]++] = b[i];
+    // Insertion sort: stable, and linear while the elements are nearly in order.
+    std::size_t moves = 0;
+    const std::size_t budget = 8 * n + 64;
+    for (std::size_t i = 1; i < n; ++i) {
+        if (!less(a[i], a[i - 1])) continue;
+        T x = a[i];
+        std::size_t j = i;
+        for (; j > 0 && less(x, a[j - 1]); --j) a[j] = a[j - 1];
+        a[j] = x;
+        moves += i - j;
+        if (moves > budget) {
+            std::stable_sort(v->begin(), v->end(), less);
+            return;
+        }
+    }
+}
+
+}  // namespace undergrowth

@@ -91,12 +91,16 @@ bool RestsOnStructure(const ColumnData& col, const ClusterInfo& c, std::int32_t 
 bool ContinuesStructureBelow(const ColumnData& col, const ClusterInfo& c) {
     constexpr float kNear = 1.5F;  // [m] along the column
     const float lowest = c.e_min - 2.5F * col.SpacingAt(c.e_min);
-    for (std::size_t i = 0; i < col.size(); ++i) {
+    // The points are sorted by s: only those within kNear of the cluster along s.
+    const auto first = std::lower_bound(col.p.begin(), col.p.end(), c.s_min - kNear,
+                                        [](const PlanePoint& p, float v) { return p.s < v; });
+    for (auto i = static_cast<std::size_t>(first - col.p.begin());
+         i < col.size() && !(col.p[i].s > c.s_max + kNear); ++i) {
         const float e = col.elevation[i];
         if (e >= c.e_min || e < lowest) continue;
         const bool above =
             col.cls[i] == PointClass::kNearGround || col.cls[i] == PointClass::kFarGround;
-        if (!above || col.p[i].s < c.s_min - kNear || col.p[i].s > c.s_max + kNear) continue;
+        if (!above) continue;
         if (col.p[i].z >= c.z_min - c.eps) return true;
     }
     return false;
@@ -113,10 +117,11 @@ void JudgePermeability(const ColumnData& col, const AnalysisParams& a,
         if (c.judged == 0) continue;
         const float span = c.e_max - c.e_min;
         if (span < 4.0F * col.SpacingAt(0.5F * (c.e_min + c.e_max))) continue;
-        for (std::size_t i = 0; i < col.size(); ++i) {
+        const auto first = std::upper_bound(col.p.begin(), col.p.end(), c.s_min,
+                                            [](float v, const PlanePoint& p) { return v < p.s; });
+        for (auto i = static_cast<std::size_t>(first - col.p.begin()); i < col.size(); ++i) {
             const float e = col.elevation[i];
-            c.passed +=
-                col.IsGroundLevel(i) && col.p[i].s > c.s_min && e >= c.e_min && e <= c.e_max;
+            c.passed += col.IsGroundLevel(i) && e >= c.e_min && e <= c.e_max;
         }
         const float share = static_cast<float>(c.passed) / static_cast<float>(c.passed + c.judged);
         c.permeable = share >= a.permeability_min;

@@ -174,7 +174,8 @@ float EstimateBeamSpacing(ColumnData* col, float fallback) {
     constexpr float kMaxGap = 5.0F * 3.14159265F / 180.0F;
     std::vector<float>& e = col->scratch;
     e.assign(col->elevation.begin(), col->elevation.end());
-    RadixSortBy(&e, &col->sort_scratch, [](float v) { return FloatOrderKey(v); });
+    QuantisedSortBy(
+        &e, &col->sort_scratch, [](float v) { return v; }, [](float a, float b) { return a < b; });
     // Distinct elevations (one per beam).
     std::vector<float>& beams = col->beam_elevation;
     beams.clear();

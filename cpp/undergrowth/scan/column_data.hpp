@@ -92,6 +92,7 @@ struct ColumnData {
     std::vector<std::uint32_t> neighbour_scratch;
     std::vector<std::uint8_t> byte_scratch;
     std::vector<Radius> radius;  ///< per point, set by RangeDbscan
+    std::vector<float> slope;    ///< per point, the surface's rise over run at it (RatePoints)
 
     std::size_t size() const { return p.size(); }
     /// Sizes the per-point vectors for p.size() points, clears their contents and computes the

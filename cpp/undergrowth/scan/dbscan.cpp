@@ -114,8 +114,10 @@ void LinkGrazing(ColumnData* col, const std::vector<std::uint32_t>& members, For
     std::vector<std::uint32_t>& order = col->queue_scratch;  // member positions by elevation
     order.resize(members.size());
     for (std::size_t k = 0; k < members.size(); ++k) order[k] = static_cast<std::uint32_t>(k);
-    RadixSortBy(&order, &col->neighbour_scratch,
-                [&](std::uint32_t x) { return FloatOrderKey(col->elevation[members[x]]); });
+    const std::vector<float>& e = col->elevation;
+    QuantisedSortBy(
+        &order, &col->neighbour_scratch, [&](std::uint32_t x) { return e[members[x]]; },
+        [&](std::uint32_t x, std::uint32_t y) { return e[members[x]] < e[members[y]]; });
     for (std::size_t k = 1; k < order.size(); ++k) {
         const std::uint32_t u = order[k - 1];
         const std::uint32_t v = order[k];

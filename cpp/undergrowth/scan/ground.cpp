@@ -163,6 +163,21 @@ float GroundProfile::SlopeAt(float s) const {
     return (b.z - a.z) / (b.s - a.s);
 }
 
+void GroundProfile::SlopesAlong(const PlanePoint* points, std::size_t n, float* slope) const {
+    std::size_t k = 0;  // SegmentAt's segment: nodes_[k].s <= s < nodes_[k + 1].s, clamped
+    for (std::size_t i = 0; i < n; ++i) {
+        const float s = points[i].s;
+        if (nodes_.size() < 2 || s < nodes_.front().s) {
+            slope[i] = 0.0F;
+            continue;
+        }
+        while (k + 2 < nodes_.size() && !(s < nodes_[k + 1].s)) ++k;
+        const PlanePoint& a = nodes_[k];
+        const PlanePoint& b = nodes_[k + 1];
+        slope[i] = (b.z - a.z) / (b.s - a.s);
+    }
+}
+
 float GroundProfile::HeightAt(float s, float extrapolation) const {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     if (nodes_.empty() || !std::isfinite(s)) return nan;

@@ -83,6 +83,8 @@ public:
     std::size_t SegmentAt(float s) const;
     /// Rise over run of the surface at s (0 where it is a single node).
     float SlopeAt(float s) const;
+    /// SlopeAt(points[i].s) for n points sorted by s, by one sweep along the nodes.
+    void SlopesAlong(const PlanePoint* points, std::size_t n, float* slope) const;
 
 private:
     std::vector<PlanePoint> nodes_;

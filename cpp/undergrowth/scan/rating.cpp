@@ -19,6 +19,8 @@ void RatePoints(ColumnData* col, const AnalysisParams& a) {
             t = std::max(t, col->height[i]);
         }
     }
+    col->slope.resize(n);
+    col->profile.SlopesAlong(col->p.data(), n, col->slope.data());
     for (std::size_t i = 0; i < n; ++i) {
         const Obstacle o = col->obstacle[i];
         float r = 0.0F;
@@ -31,7 +33,7 @@ void RatePoints(ColumnData* col, const AnalysisParams& a) {
             r = o == Obstacle::kVegetation ? 0.10F + 0.35F * rel : 0.50F + 0.45F * rel;
         } else if (o == Obstacle::kNone && col->cls[i] == PointClass::kGround) {
             const float rough = std::sqrt(col->roughness[i]) / a.roughness_ref;
-            const float slope = std::abs(col->profile.SlopeAt(col->p[i].s)) / a.tan_climb;
+            const float slope = std::abs(col->slope[i]) / a.tan_climb;
             r = 0.49F * std::min(1.0F, std::max(rough, slope));
         }
         col->rating[i] = r;

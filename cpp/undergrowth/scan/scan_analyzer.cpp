@@ -189,18 +189,13 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
         const float s = static_cast<float>(begin[i].dx * frame.dir_x + begin[i].dy * frame.dir_y);
         sorted_[i] = {{s, begin[i].z}, begin[i].index};
     }
-    // A stable radix sort by s keeps input order, ascending index, among equal s; the rare runs
-    // of equal s are then ordered by z (stably, so ties keep ascending index).
-    RadixSortBy(&sorted_, &sort_scratch_, [](const Sorted& a) { return FloatOrderKey(a.p.s); });
-    for (std::size_t i = 1, run = 0; i <= n; ++i) {
-        if (i < n && sorted_[i].p.s == sorted_[run].p.s) continue;
-        if (i - run > 1) {
-            std::stable_sort(sorted_.begin() + static_cast<std::ptrdiff_t>(run),
-                             sorted_.begin() + static_cast<std::ptrdiff_t>(i),
-                             [](const Sorted& a, const Sorted& b) { return a.p.z < b.p.z; });
-        }
-        run = i;
-    }
+    QuantisedSortBy(
+        &sorted_, &sort_scratch_, [](const Sorted& a) { return a.p.s; },
+        [](const Sorted& a, const Sorted& b) {
+            if (a.p.s != b.p.s) return a.p.s < b.p.s;
+            if (a.p.z != b.p.z) return a.p.z < b.p.z;
+            return a.index < b.index;
+        });
     ColumnData& col = col_;
     col.sensor_z = static_cast<float>(sensor.z);
     col.p.resize(n);
@@ -230,11 +225,9 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
     // 6. Clusters with the compatibility rules (V-D), and the rating.
     const int clusters = ClusterAndJudge(&col, params_);
     RatePoints(&col, params_);
-    // 7. Back to input order. The slope at a ground point is its profile segment's, found by a
-    //    sweep along s (GroundProfile::SlopeAt's segment, without the search).
-    const auto& profile_nodes = col.profile.Nodes();
-    std::size_t segment = 0;
-    std::size_t angle_of = profile_nodes.size();  // the segment `angle` belongs to
+    // 7. Back to input order; the slope angle is computed once per run of equal slopes (one
+    //    profile segment).
+    float angle_of = 0.0F;  // the slope `angle` belongs to
     float angle = 0.0F;
     for (std::size_t i = 0; i < n; ++i) {
         const auto idx = static_cast<std::size_t>(sorted_[i].index);
@@ -246,21 +239,11 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
         out->rating[idx] = col.rating[i];
         out->cluster[idx] = col.cluster[i] >= 0 ? col.cluster[i] + next_cluster_ : -1;
         if (col.cls[i] == PointClass::kGround) {
-            const float s = col.p[i].s;
-            float slope_angle = 0.0F;  // level with gr_0 behind it
-            if (profile_nodes.size() >= 2 && s >= profile_nodes.front().s) {
-                while (segment + 2 < profile_nodes.size() && profile_nodes[segment + 1].s <= s) {
-                    ++segment;
-                }
-                if (angle_of != segment) {
-                    const PlanePoint& a = profile_nodes[segment];
-                    const PlanePoint& b = profile_nodes[segment + 1];
-                    angle = FastAtan2((b.z - a.z) / (b.s - a.s), 1.0F);
-                    angle_of = segment;
-                }
-                slope_angle = angle;
+            if (col.slope[i] != angle_of) {
+                angle_of = col.slope[i];
+                angle = FastAtan2(angle_of, 1.0F);
             }
-            out->local_slope[idx] = slope_angle;
+            out->local_slope[idx] = angle;
             out->local_roughness[idx] = col.roughness[i];
         }
     }

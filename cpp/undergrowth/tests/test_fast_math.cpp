@@ -62,6 +62,42 @@ TEST(RadixSort, EqualsStableSortByTheFloat) {
     }
 }
 
+// The quantised sort gives std::stable_sort's order for a comparator led by the value: clumps
+// within one quantum, long runs of equal values, a far outlier that squeezes the rest into a
+// few quanta (the fix-up's fallback), lengths on both sides of the cut-over.
+TEST(RadixSort, QuantisedSortEqualsStableSort) {
+    struct Item {
+        float s;
+        float z;
+        int index;
+    };
+    auto less = [](const Item& a, const Item& b) {
+        if (a.s != b.s) return a.s < b.s;
+        return a.z < b.z;  // ties in s and z keep input order
+    };
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(0.0F, 1.0F);
+    for (int trial = 0; trial < 300; ++trial) {
+        const std::size_t n = static_cast<std::size_t>(rng() % 700);
+        std::vector<Item> v(n);
+        const int kind = trial % 4;
+        for (std::size_t i = 0; i < n; ++i) {
+            float s = 80.0F * u(rng);
+            if (kind == 1) s = 10.0F + 1e-4F * static_cast<float>(rng() % 5);  // clumps
+            if (kind == 2) s = i == 0 ? 1e6F : u(rng);                         // an outlier
+            if (kind == 3) s = static_cast<float>(rng() % 3) - 1.0F;           // runs
+            v[i] = {s, static_cast<float>(rng() % 4), static_cast<int>(i)};
+        }
+        std::vector<Item> want = v;
+        std::stable_sort(want.begin(), want.end(), less);
+        std::vector<Item> scratch;
+        QuantisedSortBy(&v, &scratch, [](const Item& a) { return a.s; }, less);
+        for (std::size_t i = 0; i < n; ++i) {
+            ASSERT_EQ(v[i].index, want[i].index) << "trial " << trial << " at " << i;
+        }
+    }
+}
+
 TEST(RadixSort, KeysOrderAsTheFloats) {
     const float inf = std::numeric_limits<float>::infinity();
     const std::vector<float> ascending = {-inf, -1e30F, -2.0F, -1e-30F, 0.0F, 1e-30F, 3.0F, inf};
