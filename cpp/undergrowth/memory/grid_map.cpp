@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -33,6 +34,7 @@ GridMap::GridMap(const Config& config) : config_(config) {
     vox_ = std::max(1, static_cast<int>(std::ceil(config_.vehicle.height / vsize_)));
     const std::size_t fields = static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_);
     fields_.assign(fields, Field{});
+    ground_z_.assign(fields, std::numeric_limits<float>::quiet_NaN());
     hits_.assign(fields * static_cast<std::size_t>(vox_), 0);
     passes_.assign(fields * static_cast<std::size_t>(vox_), 0);
     element_hits_.assign(fields / static_cast<std::size_t>(e_ * e_), 0);
@@ -67,6 +69,7 @@ std::size_t GridMap::StorageElement(std::size_t s) const {
 
 void GridMap::ResetField(std::size_t s) {
     fields_[s] = Field{};
+    ground_z_[s] = std::numeric_limits<float>::quiet_NaN();
     std::fill_n(hits_.begin() + static_cast<std::ptrdiff_t>(s * vox_), vox_, 0);
     std::fill_n(passes_.begin() + static_cast<std::ptrdiff_t>(s * vox_), vox_, 0);
 }
@@ -85,6 +88,7 @@ void GridMap::ClearStorageCol(int c) {
 
 void GridMap::Clear() {
     std::fill(fields_.begin(), fields_.end(), Field{});
+    std::fill(ground_z_.begin(), ground_z_.end(), std::numeric_limits<float>::quiet_NaN());
     std::fill(hits_.begin(), hits_.end(), 0);
     std::fill(passes_.begin(), passes_.end(), 0);
     std::fill(element_hits_.begin(), element_hits_.end(), 0);
@@ -210,7 +214,7 @@ void GridMap::CompactObjects() {
 }
 
 std::size_t GridMap::Bytes() const {
-    return fields_.size() * sizeof(Field) +
+    return fields_.size() * (sizeof(Field) + sizeof(float)) +
            (hits_.size() + passes_.size()) * sizeof(std::uint16_t) + element_hits_.size() +
            parent_.capacity() * sizeof(std::int32_t) +
            object_element_.capacity() * sizeof(std::int64_t) + cells_.capacity() * 64;

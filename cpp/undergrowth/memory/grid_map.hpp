@@ -215,6 +215,7 @@ private:
     std::uint32_t frame_ = 0;
 
     std::vector<Field> fields_;
+    std::vector<float> ground_z_;      // fields_[s].ground.elevation, compact for the voxel passes
     std::vector<std::uint16_t> hits_;  // voxel counters, Storage * vox_ + k
     std::vector<std::uint16_t> passes_;
     std::vector<std::uint8_t> element_hits_;    // per storage element: any voxel hit

@@ -100,6 +100,7 @@ void GridMap::UpdateGround(std::size_t s, const Cell& cell, double stamp) {
         return std::isfinite(old) ? old + w * (now - old) : now;
     };
     g.elevation = blend(g.elevation, z);
+    ground_z_[s] = g.elevation;
     if (cell.slopes > 0) g.slope = blend(g.slope, static_cast<float>(cell.slope / cell.slopes));
     if (cell.roughs > 0) {
         g.roughness = blend(g.roughness, static_cast<float>(cell.rough / cell.roughs));
@@ -238,10 +239,11 @@ void GridMap::Insert(const MapFrame& frame) {
         const float* p = frame.xyz + 3 * i;
         Index idx;
         if (!Usable(p) || !IndexOf(p[0], p[1], &idx)) continue;
-        const GroundInfo& g = At(idx).ground;
-        if (!std::isfinite(g.elevation)) continue;
-        const float h = p[2] - g.elevation;
-        if (h > band) AddHit(Storage(idx), h);
+        const std::size_t s = Storage(idx);
+        const float ground = ground_z_[s];
+        if (!std::isfinite(ground)) continue;
+        const float h = p[2] - ground;
+        if (h > band) AddHit(s, h);
     }
     TracePasses(frame);
 }

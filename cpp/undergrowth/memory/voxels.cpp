@@ -52,17 +52,17 @@ void Traverse(double u0, double v0, double u1, double v1, double cell, Visit vis
 }  // namespace
 
 void GridMap::CountPass(Index idx, float z0, float z1) {
-    const GroundInfo& g = At(idx).ground;
-    if (!std::isfinite(g.elevation)) return;
+    const std::size_t s = Storage(idx);
+    const float ground = ground_z_[s];  // the compact copy: no visit to the field itself
+    if (!std::isfinite(ground)) return;
     const float band = static_cast<float>(config_.scan.ground_band);
-    const float lo = std::max(std::min(z0, z1) - g.elevation, band);
-    const float hi = std::max(z0, z1) - g.elevation;
+    const float lo = std::max(std::min(z0, z1) - ground, band);
+    const float hi = std::max(z0, z1) - ground;
     if (!(hi >= lo)) return;
     // Clamped in double before the casts, so far-off heights cannot overflow an int.
     const double top = vox_ - 1;
     const int k0 = static_cast<int>(std::min(top + 1.0, std::max(0.0, std::floor(lo / vsize_))));
     const int k1 = static_cast<int>(std::min(top, std::max(-1.0, std::floor(hi / vsize_))));
-    const std::size_t s = Storage(idx);
     for (int k = k0; k <= k1; ++k) {
         std::uint16_t& p = passes_[s * vox_ + k];
         if (p == 65535) {

@@ -79,7 +79,6 @@ void ScanAnalyzer::AnalyzeCloud(const PointsView& points, const Vec3& sensor,
         throw std::invalid_argument(os.str());
     }
     Gather(points, sensor, columns, /*single_column=*/false, out);
-    GroupByKey();
     const DirectionFrom how =
         columns != nullptr ? DirectionFrom::kPoints : DirectionFrom::kBinCentre;
     for (std::size_t g = 0; g + 1 < group_begin_.size(); ++g) {
@@ -88,14 +87,15 @@ void ScanAnalyzer::AnalyzeCloud(const PointsView& points, const Vec3& sensor,
     }
 }
 
-// Keeps the usable points, relative to the sensor foot, with their column key.
+// Keeps the usable points, relative to the sensor foot, with their column key: in gathered_
+// for a single column, else grouped by ascending key into grouped_, with group_begin_ holding
+// the start of every group plus the end.
 void ScanAnalyzer::Gather(const PointsView& points, const Vec3& sensor, const ColumnsView* columns,
                           bool single_column, ScanResult* out) {
     const std::size_t n = points.n;
     out->Reset(n);
     next_cluster_ = 0;
     gathered_.clear();
-    gathered_.reserve(n);
     const double max_h2 = config_.scan.max_range * config_.scan.max_range;
     const double min_r2 = config_.scan.min_range * config_.scan.min_range;
     const double rear = config_.vehicle.RearX();
@@ -103,57 +103,84 @@ void ScanAnalyzer::Gather(const PointsView& points, const Vec3& sensor, const Co
     const double half_width = config_.vehicle.HalfWidth();
     const bool skip_footprint = config_.scan.ignore_footprint;
     const double bin_scale = azimuth_bins_ / (2.0 * kPi);
-    for (std::size_t i = 0; i < n; ++i) {
+    auto usable = [&](std::size_t i) {
         const double x = points.At(i, 0);
         const double y = points.At(i, 1);
         const double z = points.At(i, 2);
-        if (!InWorld(x, y, z)) continue;  // NaN, inf, or too far for float32: UNKNOWN
+        if (!InWorld(x, y, z)) return false;  // NaN, inf, or too far for float32: UNKNOWN
         const double dx = x - sensor.x;
         const double dy = y - sensor.y;
         const double dz = z - sensor.z;
         const double h2 = dx * dx + dy * dy;
-        if (h2 > max_h2 || h2 + dz * dz < min_r2) continue;
-        if (skip_footprint && x >= rear && x <= front && std::abs(y) <= half_width) continue;
-        std::int32_t key = 0;
-        if (columns != nullptr) {
-            key = columns->At(i);
-        } else if (!single_column) {
-            const double a =
-                (FastAtan2(static_cast<float>(dy), static_cast<float>(dx)) + kPi) * bin_scale;
-            key = std::min(azimuth_bins_ - 1, std::max(0, static_cast<std::int32_t>(a)));
+        if (h2 > max_h2 || h2 + dz * dz < min_r2) return false;
+        return !(skip_footprint && x >= rear && x <= front && std::abs(y) <= half_width);
+    };
+    auto key_of = [&](std::size_t i) -> std::int32_t {
+        if (columns != nullptr) return columns->At(i);
+        if (single_column) return 0;
+        const auto dx = static_cast<float>(points.At(i, 0) - sensor.x);
+        const auto dy = static_cast<float>(points.At(i, 1) - sensor.y);
+        const double a = (FastAtan2(dy, dx) + kPi) * bin_scale;
+        return std::min(azimuth_bins_ - 1, std::max(0, static_cast<std::int32_t>(a)));
+    };
+    auto gathered = [&](std::size_t i, std::int32_t key) {
+        return Gathered{static_cast<float>(points.At(i, 0) - sensor.x),
+                        static_cast<float>(points.At(i, 1) - sensor.y),
+                        static_cast<float>(points.At(i, 2)), static_cast<std::int32_t>(i), key};
+    };
+    if (single_column) {
+        gathered_.reserve(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            if (usable(i)) gathered_.push_back(gathered(i, 0));
         }
-        gathered_.push_back({static_cast<float>(dx), static_cast<float>(dy), static_cast<float>(z),
-                             static_cast<std::int32_t>(i), key});
+        return;
     }
-}
-
-// Groups gathered_ into grouped_ by ascending key (stable, so input order is kept inside a
-// group); group_begin_ holds the start of every non-empty group plus the end.
-void ScanAnalyzer::GroupByKey() {
+    // Pass 1: which points are usable, their keys and the key range.
+    keys_.resize(n);
+    usable_.resize(n);
+    std::size_t kept = 0;
+    std::int32_t lo = std::numeric_limits<std::int32_t>::max();
+    std::int32_t hi = std::numeric_limits<std::int32_t>::min();
+    for (std::size_t i = 0; i < n; ++i) {
+        const bool ok = usable(i);
+        usable_[i] = ok ? 1 : 0;
+        if (!ok) continue;
+        const std::int32_t key = key_of(i);
+        keys_[i] = key;
+        lo = std::min(lo, key);
+        hi = std::max(hi, key);
+        ++kept;
+    }
     group_begin_.clear();
-    grouped_.resize(gathered_.size());
-    if (gathered_.empty()) return;
-    std::int32_t lo = gathered_.front().key;
-    std::int32_t hi = lo;
-    for (const Gathered& g : gathered_) {
-        lo = std::min(lo, g.key);
-        hi = std::max(hi, g.key);
+    grouped_.resize(kept);
+    if (kept == 0) {
+        group_begin_.push_back(0);
+        return;
     }
+    // Pass 2: a counting sort by key straight into grouped_ (stable: input order inside a
+    // group), or, for sparse keys over a wide range, a stable sort.
     const auto range = static_cast<std::size_t>(static_cast<std::int64_t>(hi) - lo + 1);
-    if (range <= std::max<std::size_t>(4 * gathered_.size(), 1U << 16U)) {
-        std::vector<std::size_t> count(range + 1, 0);
-        for (const Gathered& g : gathered_) ++count[static_cast<std::size_t>(g.key - lo) + 1];
-        for (std::size_t k = 1; k <= range; ++k) count[k] += count[k - 1];
-        for (std::size_t k = 0; k < range; ++k) {
-            if (count[k + 1] > count[k]) group_begin_.push_back(count[k]);
+    if (range <= std::max<std::size_t>(4 * kept, 1U << 16U)) {
+        count_.assign(range + 1, 0);
+        for (std::size_t i = 0; i < n; ++i) {
+            if (usable_[i]) ++count_[static_cast<std::size_t>(keys_[i] - lo) + 1];
         }
-        for (const Gathered& g : gathered_)
-            grouped_[count[static_cast<std::size_t>(g.key - lo)]++] = g;
+        for (std::size_t k = 1; k <= range; ++k) count_[k] += count_[k - 1];
+        for (std::size_t k = 0; k < range; ++k) {
+            if (count_[k + 1] > count_[k]) group_begin_.push_back(count_[k]);
+        }
+        for (std::size_t i = 0; i < n; ++i) {
+            if (!usable_[i]) continue;
+            grouped_[count_[static_cast<std::size_t>(keys_[i] - lo)]++] = gathered(i, keys_[i]);
+        }
     } else {
-        grouped_ = gathered_;
+        std::size_t k = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            if (usable_[i]) grouped_[k++] = gathered(i, keys_[i]);
+        }
         std::stable_sort(grouped_.begin(), grouped_.end(),
                          [](const Gathered& a, const Gathered& b) { return a.key < b.key; });
-        for (std::size_t k = 0; k < grouped_.size(); ++k) {
+        for (k = 0; k < grouped_.size(); ++k) {
             if (k == 0 || grouped_[k].key != grouped_[k - 1].key) group_begin_.push_back(k);
         }
     }

@@ -62,7 +62,6 @@ private:
 
     void Gather(const PointsView& points, const Vec3& sensor, const ColumnsView* columns,
                 bool single_column, ScanResult* out);
-    void GroupByKey();
     void AnalyzeColumn(const Gathered* begin, const Gathered* end, const Vec3& sensor,
                        DirectionFrom how, ScanResult* out);
 
@@ -72,7 +71,10 @@ private:
 
     // Scratch, reused between calls.
     std::vector<Gathered> gathered_;
-    std::vector<Gathered> grouped_;
+    std::vector<Gathered> grouped_;  // by column key (AnalyzeCloud)
+    std::vector<std::int32_t> keys_;
+    std::vector<std::uint8_t> usable_;
+    std::vector<std::size_t> count_;
     std::vector<std::size_t> group_begin_;
     std::vector<Sorted> sorted_;
     std::vector<Sorted> sort_scratch_;
