@@ -305,8 +305,10 @@ private:
     static constexpr std::int64_t kMaxRow = (std::int64_t{1} << 30) - 1;
     // The cell row of v; below the origin it is -1 (an empty row), far beyond it kMaxRow + 1.
     std::int64_t Row(float v, double origin) const {
-        const double r = std::floor((static_cast<double>(v) - origin) * inv_cell_);
-        return static_cast<std::int64_t>(std::clamp(r, -1.0, static_cast<double>(kMaxRow + 1)));
+        const double r = (static_cast<double>(v) - origin) * inv_cell_;
+        if (r < 0.0) return -1;
+        if (r > static_cast<double>(kMaxRow + 1)) return kMaxRow + 1;
+        return static_cast<std::int64_t>(r);  // floor, as r >= 0
     }
     // Cells ordered by strip, then row; cz within [0, rows_).
     std::uint64_t Pack(std::int64_t cs, std::int64_t cz) const {
