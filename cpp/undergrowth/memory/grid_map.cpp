@@ -38,6 +38,13 @@ GridMap::GridMap(const Config& config) : config_(config) {
     hits_.assign(fields * static_cast<std::size_t>(vox_), 0);
     passes_.assign(fields * static_cast<std::size_t>(vox_), 0);
     element_hits_.assign(fields / static_cast<std::size_t>(e_ * e_), 0);
+    element_of_row_.resize(static_cast<std::size_t>(n_));
+    element_of_col_.resize(static_cast<std::size_t>(n_));
+    for (int k = 0; k < n_; ++k) {
+        element_of_row_[static_cast<std::size_t>(k)] =
+            static_cast<std::size_t>(k / e_) * static_cast<std::size_t>(n_ / e_);
+        element_of_col_[static_cast<std::size_t>(k)] = static_cast<std::size_t>(k / e_);
+    }
 }
 
 bool GridMap::IndexOf(double x, double y, Index* idx) const {

@@ -195,7 +195,7 @@ private:
     void AddHit(std::size_t s, float height);
     void TracePasses(const MapFrame& frame);
     void TraceBeam(const Vec3& from, const Vec3& to);
-    void CountPass(Index idx, float z0, float z1);
+    void CountPassAt(std::size_t storage, float z0, float z1);
     float Vegetation(const Field& f, int slot, std::size_t s, float* permeability) const;
     // Whether an OVERHANGING part starts within a voxel of the top of the field's
     // ground-contact structure (then it is that structure's upper part).
@@ -215,6 +215,9 @@ private:
     std::uint32_t frame_ = 0;
 
     std::vector<Field> fields_;
+    // StorageElement's parts by storage row and column, tables instead of divisions.
+    std::vector<std::size_t> element_of_row_;
+    std::vector<std::size_t> element_of_col_;
     std::vector<float> ground_z_;      // fields_[s].ground.elevation, compact for the voxel passes
     std::vector<std::uint16_t> hits_;  // voxel counters, Storage * vox_ + k
     std::vector<std::uint16_t> passes_;

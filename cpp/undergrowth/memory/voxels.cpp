@@ -4,9 +4,9 @@
 // 3D traversal from the sensor to each return). Vegetation lets beams through, rock and wood
 // do not.
 //
-// Only the last map.trace_length metres of a beam are traced, and only through elements that
-// hold any hit (a two-level traversal: elements, then the fields of the elements that matter),
-// so a frame costs little more than one step per element crossed.
+// Only the last map.trace_length metres of a beam are traced, and a field counts passes only
+// when its element holds any hit; one traversal of the fields, with the circular buffer's
+// storage indices followed incrementally, so a field crossed costs a few operations.
 #include <algorithm>
 #include <cmath>
 
@@ -14,45 +14,8 @@
 #include "undergrowth/memory/grid_map.hpp"
 
 namespace undergrowth::memory {
-namespace {
 
-// Visits the cells of a square grid (side `cell`) that the segment (u0, v0)-(u1, v1) crosses,
-// in order, as visit(i, j, t_in, t_out) with t the segment parameter in [0, 1]. Returns early
-// when visit returns false.
-template <class Visit>
-void Traverse(double u0, double v0, double u1, double v1, double cell, Visit visit) {
-    const double du = u1 - u0;
-    const double dv = v1 - v0;
-    auto i = static_cast<long>(std::floor(u0 / cell));
-    auto j = static_cast<long>(std::floor(v0 / cell));
-    const long i1 = static_cast<long>(std::floor(u1 / cell));
-    const long j1 = static_cast<long>(std::floor(v1 / cell));
-    const int si = du > 0 ? 1 : -1;
-    const int sj = dv > 0 ? 1 : -1;
-    const double inf = 1e30;
-    const double step_u = du != 0.0 ? cell / std::abs(du) : inf;
-    const double step_v = dv != 0.0 ? cell / std::abs(dv) : inf;
-    double next_u = du != 0.0 ? ((du > 0 ? (i + 1) * cell : i * cell) - u0) / du : inf;
-    double next_v = dv != 0.0 ? ((dv > 0 ? (j + 1) * cell : j * cell) - v0) / dv : inf;
-    double t = 0.0;
-    for (int guard = 0; guard < 100000; ++guard) {
-        const double t_out = std::min({next_u, next_v, 1.0});
-        if (!visit(i, j, t, t_out) || (i == i1 && j == j1) || t_out >= 1.0) return;
-        t = t_out;
-        if (next_u < next_v) {
-            i += si;
-            next_u += step_u;
-        } else {
-            j += sj;
-            next_v += step_v;
-        }
-    }
-}
-
-}  // namespace
-
-void GridMap::CountPass(Index idx, float z0, float z1) {
-    const std::size_t s = Storage(idx);
+void GridMap::CountPassAt(std::size_t s, float z0, float z1) {
     const float ground = ground_z_[s];  // the compact copy: no visit to the field itself
     if (!std::isfinite(ground)) return;
     const float band = static_cast<float>(config_.scan.ground_band);
@@ -73,45 +36,71 @@ void GridMap::CountPass(Index idx, float z0, float z1) {
     }
 }
 
+// One traversal of the fields the beam's last stretch crosses (Amanatides and Woo), in order,
+// up to the return's own field, which holds its hit. The storage row and column follow the
+// field row and column incrementally (the circular buffer wraps), and a field counts a pass
+// only when its element holds any hit: vegetation and obstacles, not bare ground.
 void GridMap::TraceBeam(const Vec3& from, const Vec3& to) {
-    // Field coordinates: u along x, v along y, one unit per field.
     const double dx = to.x - from.x;
     const double dy = to.y - from.y;
     const double length = std::sqrt(dx * dx + dy * dy);
     if (!(length > res_)) return;
     const double t0 = std::max(0.0, 1.0 - config_.map.trace_length / length);
+    // Field coordinates: u along x (columns), v along y (rows), one unit per field.
     const double ua = (from.x + t0 * dx - ox_) / res_;
     const double va = (from.y + t0 * dy - oy_) / res_;
     const double ub = (to.x - ox_) / res_;
     const double vb = (to.y - oy_) / res_;
     const double za = from.z + t0 * (to.z - from.z);
     const double zb = to.z;
-    const long end_col = static_cast<long>(std::floor(ub));
-    const long end_row = static_cast<long>(std::floor(vb));
-    auto z_at = [&](double t) { return static_cast<float>(za + t * (zb - za)); };
-    Traverse(ua, va, ub, vb, static_cast<double>(e_),
-             [&](long ei, long ej, double t_in, double t_out) {
-                 if (ei < 0 || ej < 0 || ei >= n_ / e_ || ej >= n_ / e_)
-                     return true;  // outside the map
-                 const Index corner{static_cast<int>(ej * e_), static_cast<int>(ei * e_)};
-                 if (!element_hits_[StorageElement(Storage(corner))])
-                     return true;  // nothing to pass
-                 // The fields of this element, on the sub-segment [t_in, t_out].
-                 const double u0 = ua + t_in * (ub - ua), v0 = va + t_in * (vb - va);
-                 const double u1 = ua + t_out * (ub - ua), v1 = va + t_out * (vb - va);
-                 Traverse(u0, v0, u1, v1, 1.0, [&](long c, long r, double s_in, double s_out) {
-                     if (c == end_col && r == end_row)
-                         return false;  // the return's own field: a hit
-                     if (c < ei * e_ || r < ej * e_ || c >= (ei + 1) * e_ || r >= (ej + 1) * e_) {
-                         return true;  // rounding at the element border
-                     }
-                     const double ta = t_in + s_in * (t_out - t_in);
-                     const double tb = t_in + s_out * (t_out - t_in);
-                     CountPass({static_cast<int>(r), static_cast<int>(c)}, z_at(ta), z_at(tb));
-                     return true;
-                 });
-                 return true;
-             });
+    const double du = ub - ua;
+    const double dv = vb - va;
+    auto c = static_cast<long>(std::floor(ua));
+    auto r = static_cast<long>(std::floor(va));
+    const auto c1 = static_cast<long>(std::floor(ub));
+    const auto r1 = static_cast<long>(std::floor(vb));
+    const int sc = du > 0 ? 1 : -1;
+    const int sr = dv > 0 ? 1 : -1;
+    const double inf = 1e30;
+    const double step_u = du != 0.0 ? 1.0 / std::abs(du) : inf;
+    const double step_v = dv != 0.0 ? 1.0 / std::abs(dv) : inf;
+    double next_u = du != 0.0 ? ((du > 0 ? c + 1.0 : static_cast<double>(c)) - ua) / du : inf;
+    double next_v = dv != 0.0 ? ((dv > 0 ? r + 1.0 : static_cast<double>(r)) - va) / dv : inf;
+    // Storage coordinates of (r, c), valid while the field is inside the map.
+    const long n = n_;
+    auto wrap = [n](long k) { return ((k % n) + n) % n; };
+    long store_r = wrap(r + row0_);
+    long store_c = wrap(c + col0_);
+    double t = 0.0;
+    const long steps = std::labs(c1 - c) + std::labs(r1 - r) + 1;
+    for (long step = 0; step < steps; ++step) {
+        if (c == c1 && r == r1) return;  // the return's own field: a hit, not a pass
+        const double t_out = std::min({next_u, next_v, 1.0});
+        if (c >= 0 && r >= 0 && c < n && r < n) {
+            const auto s = static_cast<std::size_t>(store_r * n + store_c);
+            const std::size_t element = element_of_row_[static_cast<std::size_t>(store_r)] +
+                                        element_of_col_[static_cast<std::size_t>(store_c)];
+            if (element_hits_[element]) {
+                CountPassAt(s, static_cast<float>(za + t * (zb - za)),
+                            static_cast<float>(za + t_out * (zb - za)));
+            }
+        }
+        if (t_out >= 1.0) return;
+        t = t_out;
+        if (next_u < next_v) {
+            c += sc;
+            store_c += sc;
+            if (store_c == n) store_c = 0;
+            if (store_c < 0) store_c = n - 1;
+            next_u += step_u;
+        } else {
+            r += sr;
+            store_r += sr;
+            if (store_r == n) store_r = 0;
+            if (store_r < 0) store_r = n - 1;
+            next_v += step_v;
+        }
+    }
 }
 
 void GridMap::TracePasses(const MapFrame& frame) {
