@@ -18,14 +18,26 @@ inline std::uint32_t FloatOrderKey(float f) {
     return (u & 0x80000000U) != 0 ? ~u : (u | 0x80000000U);
 }
 
+/// Stable insertion sort of [first, first + n) by `less`; what small inputs need (no buffer,
+/// unlike std::stable_sort).
+template <class T, class Less>
+void InsertionSort(T* first, std::size_t n, Less less) {
+    for (std::size_t i = 1; i < n; ++i) {
+        if (!less(first[i], first[i - 1])) continue;
+        T x = first[i];
+        std::size_t j = i;
+        for (; j > 0 && less(x, first[j - 1]); --j) first[j] = first[j - 1];
+        first[j] = x;
+    }
+}
+
 /// Sorts v stably by key(element) (std::uint32_t), ascending; `tmp` is scratch space. Digits
 /// that all elements share cost one histogram pass and no scatter.
 template <class T, class Key>
 void RadixSortBy(std::vector<T>* v, std::vector<T>* tmp, Key key) {
     const std::size_t n = v->size();
     if (n < 48) {
-        std::stable_sort(v->begin(), v->end(),
-                         [&key](const T& a, const T& b) { return key(a) < key(b); });
+        InsertionSort(v->data(), n, [&key](const T& a, const T& b) { return key(a) < key(b); });
         return;
     }
     std::array<std::array<std::uint32_t, 256>, 4> count{};
@@ -76,7 +88,11 @@ void QuantisedSortBy(std::vector<T>* v, std::vector<T>* tmp, Value value, Less l
         hi = f > hi ? f : hi;
     }
     const double range = static_cast<double>(hi) - lo;
-    if (n < 48 || !(range > 0.0) || !(range < 1e30)) {
+    if (n < 48) {
+        InsertionSort(v->data(), n, less);
+        return;
+    }
+    if (!(range > 0.0) || !(range < 1e30)) {
         std::stable_sort(v->begin(), v->end(), less);
         return;
     }

@@ -91,8 +91,9 @@ void ColumnData::IndexBeams() {
     beam_lut_scale = static_cast<float>(bins) / range;
     beam_lut.resize(bins);
     std::size_t k = 0;
+    const float width = range / static_cast<float>(bins);
     for (std::size_t b = 0; b < bins; ++b) {
-        const float start = e0 + static_cast<float>(b) / beam_lut_scale;
+        const float start = e0 + static_cast<float>(b) * width;  // a guess; SpacingAt is exact
         while (k < m && beam_elevation[k] < start) ++k;
         beam_lut[b] = static_cast<std::uint32_t>(k);
     }

@@ -55,7 +55,7 @@ void ExtractRepresentatives(const PlanePoint* points, std::size_t n, PlanePoint 
     double gs = gr0.s;
     double gz = gr0.z;
     double last_slope = 0.0;  // of the last segment gr_{i-1} -> gr_i
-    double tan_gap_of = std::numeric_limits<double>::quiet_NaN();  // tan_gap's last_slope
+    double tan_gap_of = std::numeric_limits<double>::quiet_NaN();  // tan_gap's rise
     double tan_gap = 0.0;
     // First point strictly beyond gr_0.
     std::int32_t j = 0;
@@ -79,11 +79,12 @@ void ExtractRepresentatives(const PlanePoint* points, std::size_t n, PlanePoint 
             // farther, so the sliding window lets the least-slope / lowest rule pick it.
             // Across the gap the surface rises no steeper than the last segment plus
             // gap_climb (beyond gap_rise): see the header.
-            if (last_slope != tan_gap_of) {  // the same last slope, the same limit
-                tan_gap_of = last_slope;
-                tan_gap =
-                    std::tan(std::min(std::atan(search.tan_climb),
-                                      std::atan(std::max(0.0, last_slope)) + search.gap_climb));
+            // (Computed once per rise; every falling or level last slope gives the same.)
+            const double rise = std::max(0.0, last_slope);
+            if (rise != tan_gap_of) {
+                tan_gap_of = rise;
+                tan_gap = std::tan(
+                    std::min(std::atan(search.tan_climb), std::atan(rise) + search.gap_climb));
             }
             auto in_reach = [&](const PlanePoint& p) {
                 return in_cone(p) && (p.z <= search.gap_above ||
