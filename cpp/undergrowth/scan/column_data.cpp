@@ -86,7 +86,7 @@ void ColumnData::IndexBeams() {
     const float e0 = beam_elevation.front();
     const float range = beam_elevation.back() - e0;
     if (!(range > 0.0F)) return;
-    const std::size_t bins = 4 * m;
+    const std::size_t bins = 2 * m;
     beam_lut_e0 = e0;
     beam_lut_scale = static_cast<float>(bins) / range;
     beam_lut.resize(bins);

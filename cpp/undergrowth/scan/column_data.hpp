@@ -114,7 +114,7 @@ struct ColumnData {
     /// [rad] the beams' spacing near elevation e: from the column's own returns when it was
     /// estimated (HDL-64 columns mix 1/3 and 1/2 degree), else the configured beam_spacing.
     float SpacingAt(float elevation) const;
-    /// Builds beam_lut for beam_elevation (about four bins per beam), so SpacingAt costs a
+    /// Builds beam_lut for beam_elevation (two bins per beam), so SpacingAt costs a
     /// table look-up and a step or two instead of a binary search.
     void IndexBeams();
     /// True when the ground around ground-level point i, from `before` [m] behind it to `after`

@@ -57,6 +57,7 @@ void ExtractRepresentatives(const PlanePoint* points, std::size_t n, PlanePoint 
     double last_slope = 0.0;  // of the last segment gr_{i-1} -> gr_i
     double tan_gap_of = std::numeric_limits<double>::quiet_NaN();  // tan_gap's rise
     double tan_gap = 0.0;
+    const double climb_angle = std::atan(search.tan_climb);
     // First point strictly beyond gr_0.
     std::int32_t j = 0;
     while (j < count && !(points[j].s > gs)) ++j;
@@ -79,16 +80,19 @@ void ExtractRepresentatives(const PlanePoint* points, std::size_t n, PlanePoint 
             // farther, so the sliding window lets the least-slope / lowest rule pick it.
             // Across the gap the surface rises no steeper than the last segment plus
             // gap_climb (beyond gap_rise): see the header.
-            // (Computed once per rise; every falling or level last slope gives the same.)
+            // (The limit is computed only for a point above gap_above, once per rise; every
+            // falling or level last slope gives the same.)
             const double rise = std::max(0.0, last_slope);
-            if (rise != tan_gap_of) {
-                tan_gap_of = rise;
-                tan_gap = std::tan(
-                    std::min(std::atan(search.tan_climb), std::atan(rise) + search.gap_climb));
-            }
+            auto limit_tan = [&] {
+                if (rise != tan_gap_of) {
+                    tan_gap_of = rise;
+                    tan_gap = std::tan(std::min(climb_angle, std::atan(rise) + search.gap_climb));
+                }
+                return tan_gap;
+            };
             auto in_reach = [&](const PlanePoint& p) {
                 return in_cone(p) && (p.z <= search.gap_above ||
-                                      p.z - gz <= search.gap_rise + tan_gap * (p.s - gs));
+                                      p.z - gz <= search.gap_rise + limit_tan() * (p.s - gs));
             };
             while (k < count && !in_reach(points[k])) ++k;
             if (k == count) break;  // M_i is empty: the surface ends here.
