@@ -38,6 +38,27 @@ void RequireFinite(const Vec3& v, const char* name) {
     }
 }
 
+// Calls visit(i, x, y, z) for every point, with the element type and the strides resolved
+// once per call rather than per coordinate (contiguous float64 and float32 are the common
+// layouts).
+template <class Visit>
+void VisitPoints(const PointsView& v, Visit visit) {
+    const bool packed = v.row_stride == 3 && v.col_stride == 1;
+    if (v.f64 != nullptr && packed) {
+        for (std::size_t i = 0; i < v.n; ++i) {
+            const double* p = v.f64 + 3 * i;
+            visit(i, p[0], p[1], p[2]);
+        }
+    } else if (v.f32 != nullptr && packed) {
+        for (std::size_t i = 0; i < v.n; ++i) {
+            const float* p = v.f32 + 3 * i;
+            visit(i, double{p[0]}, double{p[1]}, double{p[2]});
+        }
+    } else {
+        for (std::size_t i = 0; i < v.n; ++i) visit(i, v.At(i, 0), v.At(i, 1), v.At(i, 2));
+    }
+}
+
 constexpr float kDefaultBeamSpacing = static_cast<float>(0.5 * kPi / 180.0);  // LMS291
 
 }  // namespace
@@ -103,10 +124,7 @@ void ScanAnalyzer::Gather(const PointsView& points, const Vec3& sensor, const Co
     const double half_width = config_.vehicle.HalfWidth();
     const bool skip_footprint = config_.scan.ignore_footprint;
     const double bin_scale = azimuth_bins_ / (2.0 * kPi);
-    auto usable = [&](std::size_t i) {
-        const double x = points.At(i, 0);
-        const double y = points.At(i, 1);
-        const double z = points.At(i, 2);
+    auto usable = [&](double x, double y, double z) {
         if (!InWorld(x, y, z)) return false;  // NaN, inf, or too far for float32: UNKNOWN
         const double dx = x - sensor.x;
         const double dy = y - sensor.y;
@@ -115,24 +133,23 @@ void ScanAnalyzer::Gather(const PointsView& points, const Vec3& sensor, const Co
         if (h2 > max_h2 || h2 + dz * dz < min_r2) return false;
         return !(skip_footprint && x >= rear && x <= front && std::abs(y) <= half_width);
     };
-    auto key_of = [&](std::size_t i) -> std::int32_t {
+    auto key_of = [&](std::size_t i, double x, double y) -> std::int32_t {
         if (columns != nullptr) return columns->At(i);
         if (single_column) return 0;
-        const auto dx = static_cast<float>(points.At(i, 0) - sensor.x);
-        const auto dy = static_cast<float>(points.At(i, 1) - sensor.y);
+        const auto dx = static_cast<float>(x - sensor.x);
+        const auto dy = static_cast<float>(y - sensor.y);
         const double a = (FastAtan2(dy, dx) + kPi) * bin_scale;
         return std::min(azimuth_bins_ - 1, std::max(0, static_cast<std::int32_t>(a)));
     };
-    auto gathered = [&](std::size_t i, std::int32_t key) {
-        return Gathered{static_cast<float>(points.At(i, 0) - sensor.x),
-                        static_cast<float>(points.At(i, 1) - sensor.y),
-                        static_cast<float>(points.At(i, 2)), static_cast<std::int32_t>(i), key};
+    auto gathered = [&](std::size_t i, double x, double y, double z, std::int32_t key) {
+        return Gathered{static_cast<float>(x - sensor.x), static_cast<float>(y - sensor.y),
+                        static_cast<float>(z), static_cast<std::int32_t>(i), key};
     };
     if (single_column) {
         gathered_.reserve(n);
-        for (std::size_t i = 0; i < n; ++i) {
-            if (usable(i)) gathered_.push_back(gathered(i, 0));
-        }
+        VisitPoints(points, [&](std::size_t i, double x, double y, double z) {
+            if (usable(x, y, z)) gathered_.push_back(gathered(i, x, y, z, 0));
+        });
         return;
     }
     // Pass 1: which points are usable, their keys and the key range.
@@ -141,16 +158,16 @@ void ScanAnalyzer::Gather(const PointsView& points, const Vec3& sensor, const Co
     std::size_t kept = 0;
     std::int32_t lo = std::numeric_limits<std::int32_t>::max();
     std::int32_t hi = std::numeric_limits<std::int32_t>::min();
-    for (std::size_t i = 0; i < n; ++i) {
-        const bool ok = usable(i);
+    VisitPoints(points, [&](std::size_t i, double x, double y, double z) {
+        const bool ok = usable(x, y, z);
         usable_[i] = ok ? 1 : 0;
-        if (!ok) continue;
-        const std::int32_t key = key_of(i);
+        if (!ok) return;
+        const std::int32_t key = key_of(i, x, y);
         keys_[i] = key;
         lo = std::min(lo, key);
         hi = std::max(hi, key);
         ++kept;
-    }
+    });
     group_begin_.clear();
     grouped_.resize(kept);
     if (kept == 0) {
@@ -169,15 +186,16 @@ void ScanAnalyzer::Gather(const PointsView& points, const Vec3& sensor, const Co
         for (std::size_t k = 0; k < range; ++k) {
             if (count_[k + 1] > count_[k]) group_begin_.push_back(count_[k]);
         }
-        for (std::size_t i = 0; i < n; ++i) {
-            if (!usable_[i]) continue;
-            grouped_[count_[static_cast<std::size_t>(keys_[i] - lo)]++] = gathered(i, keys_[i]);
-        }
+        VisitPoints(points, [&](std::size_t i, double x, double y, double z) {
+            if (!usable_[i]) return;
+            grouped_[count_[static_cast<std::size_t>(keys_[i] - lo)]++] =
+                gathered(i, x, y, z, keys_[i]);
+        });
     } else {
         std::size_t k = 0;
-        for (std::size_t i = 0; i < n; ++i) {
-            if (usable_[i]) grouped_[k++] = gathered(i, keys_[i]);
-        }
+        VisitPoints(points, [&](std::size_t i, double x, double y, double z) {
+            if (usable_[i]) grouped_[k++] = gathered(i, x, y, z, keys_[i]);
+        });
         std::stable_sort(grouped_.begin(), grouped_.end(),
                          [](const Gathered& a, const Gathered& b) { return a.key < b.key; });
         for (k = 0; k < grouped_.size(); ++k) {
