@@ -130,6 +130,7 @@ struct ScanParams {
     double d_min = 0.2;            ///< [m] search distance of Eq. 1 (one 0.2 m map field).
     double lookahead = 1.0;        ///< [m] reach of the undercut test of representatives.
     double gap_climb_deg = 15.0;   ///< [deg] over the last slope, the rise across a gap.
+    double floating_margin = 0.5;  ///< [m] a representative a beam passed this far below floats.
     double ground_band = 0.1;      ///< [m] |height over surface| up to which a point is GROUND.
     double sky_margin = 0.0;       ///< [m] extra margin over vehicle.height before SKY.
     double extrapolation = 1.0;    ///< [m] how far past the last representative points are judged.
@@ -153,6 +154,11 @@ struct ScanParams {
                   "vehicle.max_step plus this much steeper than its last segment (a canopy "
                   "behind its trunk is not ground)",
                   0.0, 90.0));
+        f(p.floating_margin,
+          Positive("floating_margin", "m",
+                   "a ground representative that the beam to a farther return passed more than "
+                   "this far beneath floats over free space (a canopy's underside) and is "
+                   "dropped; grass tops up to about this high are left to the other rules"));
         f(p.ground_band,
           Positive("ground_band", "m", "points within this height of the surface are GROUND"));
         f(p.sky_margin,

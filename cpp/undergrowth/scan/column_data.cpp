@@ -23,6 +23,7 @@ AnalysisParams AnalysisParams::From(const Config& c) {
     a.tan_climb = static_cast<float>(a.search.tan_climb);
     a.tan_descent = static_cast<float>(std::tan(c.vehicle.DescentLimit()));
     a.max_step = static_cast<float>(c.vehicle.max_step);
+    a.floating_margin = static_cast<float>(c.scan.floating_margin);
     a.negative_length = static_cast<float>(0.5 * c.vehicle.wheel_diameter);
     a.clearance = static_cast<float>(c.vehicle.ground_clearance);
     a.bumper_top = static_cast<float>(c.vehicle.bumper_top);

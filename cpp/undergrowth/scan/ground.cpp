@@ -120,6 +120,31 @@ void ExtractRepresentatives(const PlanePoint* points, std::size_t n, PlanePoint 
     }
 }
 
+void DropFloatingRepresentatives(const PlanePoint* points, std::size_t n, float sensor_z,
+                                 float tolerance, std::vector<std::int32_t>* reps,
+                                 std::vector<float>* scratch) {
+    if (reps->empty() || n == 0) return;
+    // lowest[j]: the least slope (z - sensor_z) / s of the lines of sight to points j..n-1.
+    std::vector<float>& lowest = *scratch;
+    lowest.assign(n + 1, std::numeric_limits<float>::infinity());
+    for (std::size_t j = n; j-- > 0;) {
+        const float m = points[j].s > 0.0F ? (points[j].z - sensor_z) / points[j].s
+                                           : std::numeric_limits<float>::infinity();
+        lowest[j] = std::min(lowest[j + 1], m);
+    }
+    constexpr float kBeyond = 0.05F;  // [m] a return this far past r along s, at least
+    std::size_t j = 0;                // first point beyond the current representative
+    std::size_t kept = 0;
+    for (const std::int32_t r : *reps) {
+        const PlanePoint& p = points[static_cast<std::size_t>(r)];
+        while (j < n && !(points[j].s > p.s + kBeyond)) ++j;
+        const float beam = sensor_z + lowest[j] * p.s;       // the lowest beam beyond, at p.s
+        if (p.s > 0.0F && p.z - beam > tolerance) continue;  // a beam passed beneath it
+        (*reps)[kept++] = r;
+    }
+    reps->resize(kept);
+}
+
 PointClass ClassOfHeight(float d, const ClassBands& bands) {
     if (d < -bands.ground_band) return PointClass::kBeneathGround;
     if (d <= bands.ground_band) return PointClass::kGround;

@@ -48,6 +48,19 @@ struct RepresentativeSearch {
 void ExtractRepresentatives(const PlanePoint* points, std::size_t n, PlanePoint gr0,
                             const RepresentativeSearch& search, std::vector<std::int32_t>* reps);
 
+/// Beyond the paper: removes from `reps` (indices into `points`, ascending in s) every
+/// representative that a beam passed beneath. Each return q of a vertical scan was reached by a
+/// straight beam from the sensor at (0, sensor_z); a load-bearing point r cannot lie above such
+/// a beam to a return farther along s, since the beam would have met the ground at r. When the
+/// lowest line of sight to the returns beyond r passes more than `tolerance` [m] below r at
+/// r's s, r floats over free space: the underside of a canopy, or a branch, that the search
+/// stepped onto across a shadow. Real ground, ledges and rock tops are never undercut that
+/// way: whatever is seen beyond them is seen over them. Linear: the lowest line of sight beyond
+/// each point is a suffix minimum of (q.z - sensor_z) / q.s.
+void DropFloatingRepresentatives(const PlanePoint* points, std::size_t n, float sensor_z,
+                                 float tolerance, std::vector<std::int32_t>* reps,
+                                 std::vector<float>* scratch);
+
 /// Thresholds of the five classes (Fig. 3), as heights over the load-bearing surface.
 struct ClassBands {
     float ground_band = 0.1F;    ///< [m] |d| <= band: GROUND; d < -band: BENEATH_GROUND.

@@ -256,6 +256,9 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
     RepresentativeSearch search = params_.search;
     search.gap_above = sensor.z;  // the gap rule judges points hit by rising beams
     ExtractRepresentatives(col.p.data(), n, gr0, search, &reps_);
+    // (Beyond the paper: no representative may float over a beam that passed beneath it.)
+    DropFloatingRepresentatives(col.p.data(), n, col.sensor_z, params_.floating_margin, &reps_,
+                                &col.scratch);
     col.profile.Reset(gr0);
     for (std::int32_t r : reps_) col.profile.Append(col.p[static_cast<std::size_t>(r)], r);
     // 4. The five classes by height over the surface (Fig. 3), after the refinements of the

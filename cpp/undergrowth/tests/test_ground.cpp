@@ -132,6 +132,60 @@ TEST(Ground, AHillBeyondARocksShadowIsStillClimbed) {
     EXPECT_NEAR(pts[reps.back()].s, 9.0F, 1e-3F);
 }
 
+// The case of random course 1007 (a panned LMS291 0.8 m up, looking down into a hollow): the
+// search stepped across a bush's shadow onto the lowest leaves of a canopy, 0.8 m above the
+// sensor, while the beam to the ground 19 m out passed 2.3 m beneath them.
+TEST(Ground, RepresentativesABeamPassedBeneathAreDropped) {
+    const float sensor_z = 0.8F;
+    std::vector<PlanePoint> pts = Line(0.5, 3.0, 0.25, -0.03, -0.6);  // ground, falling
+    const auto first_canopy = static_cast<std::int32_t>(pts.size());
+    pts.push_back({12.5F, 1.6F});  // the canopy's lowest leaves
+    pts.push_back({13.4F, 1.55F});
+    pts.push_back({19.4F, -1.5F});  // ground beyond, seen beneath them
+    std::vector<std::int32_t> reps;
+    for (std::int32_t k = 0; k < static_cast<std::int32_t>(pts.size()); ++k) reps.push_back(k);
+    std::vector<float> scratch;
+    DropFloatingRepresentatives(pts.data(), pts.size(), sensor_z, 0.5F, &reps, &scratch);
+    EXPECT_EQ(std::count(reps.begin(), reps.end(), first_canopy), 0);
+    EXPECT_EQ(std::count(reps.begin(), reps.end(), first_canopy + 1), 0);
+    EXPECT_EQ(reps.size(), pts.size() - 2);  // the ground, near and far, stays
+    EXPECT_EQ(reps.back(), static_cast<std::int32_t>(pts.size()) - 1);
+}
+
+// Whatever is seen beyond real ground is seen over it: a rock's flat top, a ledge's edge and a
+// hill beyond a shadow keep their representatives; so do grass tops within the margin that a
+// beam penetrated.
+TEST(Ground, GroundSeenOverIsNeverDropped) {
+    const float sensor_z = 1.4F;
+    // Level ground, a 0.6 m rock's flat top, the ground seen again where the lines of sight
+    // over the rock's edge come down (8.4 m), a ledge 0.5 m down seen beyond its edge, a hill.
+    std::vector<PlanePoint> pts = Line(0.5, 4.0, 0.1, 0.0);
+    const auto rock = Line(4.2, 4.8, 0.1, 0.0, 0.6);
+    pts.insert(pts.end(), rock.begin(), rock.end());
+    const auto behind = Line(8.5, 10.0, 0.1, 0.0);
+    pts.insert(pts.end(), behind.begin(), behind.end());
+    const auto low = Line(13.7, 16.0, 0.2, 0.0, -0.5);
+    pts.insert(pts.end(), low.begin(), low.end());
+    const auto hill = Line(17.0, 19.0, 0.2, 0.3, -0.5);
+    pts.insert(pts.end(), hill.begin(), hill.end());
+    std::vector<std::int32_t> reps;
+    for (std::int32_t k = 0; k < static_cast<std::int32_t>(pts.size()); ++k) reps.push_back(k);
+    const std::size_t all = reps.size();
+    std::vector<float> scratch;
+    DropFloatingRepresentatives(pts.data(), pts.size(), sensor_z, 0.5F, &reps, &scratch);
+    EXPECT_EQ(reps.size(), all);
+    // Grass tops 0.4 m up over ground that a beam reached 1 m farther: within the margin.
+    std::vector<PlanePoint> grass = {{3.0F, 0.4F}, {3.2F, 0.4F}, {4.2F, 0.0F}};
+    std::vector<std::int32_t> grass_reps = {0, 1, 2};
+    DropFloatingRepresentatives(grass.data(), grass.size(), sensor_z, 0.5F, &grass_reps, &scratch);
+    EXPECT_EQ(grass_reps.size(), 3U);
+    // The same tops 1 m up float beyond the margin.
+    grass = {{3.0F, 1.0F}, {3.2F, 1.0F}, {4.2F, 0.0F}};
+    grass_reps = {0, 1, 2};
+    DropFloatingRepresentatives(grass.data(), grass.size(), sensor_z, 0.5F, &grass_reps, &scratch);
+    EXPECT_EQ(grass_reps, std::vector<std::int32_t>{2});
+}
+
 TEST(Ground, NothingInTheConeGivesNoRepresentative) {
     const std::vector<PlanePoint> pts = {{0.1F, 1.0F}, {0.2F, 2.0F}};
     EXPECT_TRUE(Reps(pts).empty());
