@@ -130,7 +130,7 @@ struct ScanParams {
     double d_min = 0.2;            ///< [m] search distance of Eq. 1 (one 0.2 m map field).
     double lookahead = 1.0;        ///< [m] reach of the undercut test of representatives.
     double gap_climb_deg = 15.0;   ///< [deg] over the last slope, the rise across a gap.
-    double floating_margin = 0.5;  ///< [m] a representative a beam passed this far below floats.
+    double floating_margin = 1.0;  ///< [m] a representative a beam passed this far below floats.
     double ground_band = 0.1;      ///< [m] |height over surface| up to which a point is GROUND.
     double sky_margin = 0.0;       ///< [m] extra margin over vehicle.height before SKY.
     double extrapolation = 1.0;    ///< [m] how far past the last representative points are judged.

@@ -26,7 +26,7 @@ struct AnalysisParams {
     float tan_climb = 1.0F;
     float tan_descent = 1.0F;
     float max_step = 0.3F;          ///< [m]
-    float floating_margin = 0.5F;   ///< [m] see DropFloatingRepresentatives
+    float floating_margin = 1.0F;   ///< [m] see DropFloatingRepresentatives
     float negative_length = 0.4F;   ///< [m] half the wheel diameter (paper Sec. V-C: d_neg)
     float clearance = 0.3F;         ///< [m]
     float bumper_top = 0.6F;        ///< [m]
