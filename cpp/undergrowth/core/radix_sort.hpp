@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 namespace undergrowth {
@@ -19,16 +20,23 @@ inline std::uint32_t FloatOrderKey(float f) {
 }
 
 /// Stable insertion sort of [first, first + n) by `less`; what small inputs need (no buffer,
-/// unlike std::stable_sort).
+/// unlike std::stable_sort). Stops, returning false with the range partly sorted (a
+/// permutation that keeps equal elements in their order), once it has moved elements more
+/// than `budget` places in all.
 template <class T, class Less>
-void InsertionSort(T* first, std::size_t n, Less less) {
+bool InsertionSort(T* first, std::size_t n, Less less,
+                   std::size_t budget = std::numeric_limits<std::size_t>::max()) {
+    std::size_t moves = 0;
     for (std::size_t i = 1; i < n; ++i) {
         if (!less(first[i], first[i - 1])) continue;
         T x = first[i];
         std::size_t j = i;
         for (; j > 0 && less(x, first[j - 1]); --j) first[j] = first[j - 1];
         first[j] = x;
+        moves += i - j;
+        if (moves > budget) return false;
     }
+    return true;
 }
 
 /// Sorts v stably by key(element) (std::uint32_t), ascending; `tmp` is scratch space. Digits
@@ -131,20 +139,7 @@ void QuantisedSortBy(std::vector<T>* v, std::vector<T>* tmp, Value value, Less l
     }
     for (std::size_t i = 0; i < n; ++i) a[high[key_tmp[i] >> 8U]++] = b[i];
     // Insertion sort: stable, and linear while the elements are nearly in order.
-    std::size_t moves = 0;
-    const std::size_t budget = 8 * n + 64;
-    for (std::size_t i = 1; i < n; ++i) {
-        if (!less(a[i], a[i - 1])) continue;
-        T x = a[i];
-        std::size_t j = i;
-        for (; j > 0 && less(x, a[j - 1]); --j) a[j] = a[j - 1];
-        a[j] = x;
-        moves += i - j;
-        if (moves > budget) {
-            std::stable_sort(v->begin(), v->end(), less);
-            return;
-        }
-    }
+    if (!InsertionSort(a, n, less, 8 * n + 64)) std::stable_sort(v->begin(), v->end(), less);
 }
 
 }  // namespace undergrowth

@@ -129,7 +129,8 @@ void JudgePermeability(const ColumnData& col, const AnalysisParams& a,
 }
 
 // Contacts and evidence of every cluster.
-std::vector<ClusterInfo> Describe(const ColumnData& col, const AnalysisParams& a, int clusters) {
+std::vector<ClusterInfo> Describe(const ColumnData& col, const AnalysisParams& a, int clusters,
+                                  std::vector<std::uint32_t>* ground_scratch) {
     std::vector<ClusterInfo> info(static_cast<std::size_t>(clusters));
     // The column's top beam: a solid that fills it may reach higher than the sensor sees, so it
     // counts as touching the sky (a trunk seen by an HDL-64, whose top beam is +2 deg). Only a
@@ -138,7 +139,8 @@ std::vector<ClusterInfo> Describe(const ColumnData& col, const AnalysisParams& a
     const float top = col.top_elevation;
     const float fov_top = top - 0.5F * col.SpacingAt(top);
     const bool fills_fov = top >= 0.0F && top < 1.2F;
-    std::vector<std::uint32_t> ground;
+    std::vector<std::uint32_t>& ground = *ground_scratch;
+    ground.clear();
     for (std::size_t i = 0; i < col.size(); ++i) {
         if (col.cls[i] == PointClass::kGround) ground.push_back(static_cast<std::uint32_t>(i));
     }
@@ -186,7 +188,7 @@ std::vector<ClusterInfo> Describe(const ColumnData& col, const AnalysisParams& a
 int ClusterAndJudge(ColumnData* col, const AnalysisParams& a) {
     if (col->size() == 0) return 0;
     const int clusters = RangeDbscan(col, a);
-    const std::vector<ClusterInfo> info = Describe(*col, a, clusters);
+    const std::vector<ClusterInfo> info = Describe(*col, a, clusters, &col->ground_scratch);
     for (std::size_t i = 0; i < col->size(); ++i) {
         if (col->cluster[i] < 0) continue;
         const ClusterInfo& c = info[static_cast<std::size_t>(col->cluster[i])];

@@ -91,6 +91,7 @@ struct ColumnData {
     std::vector<std::uint32_t> index_scratch;  ///< reused by stages
     std::vector<std::uint32_t> queue_scratch;
     std::vector<std::uint32_t> neighbour_scratch;
+    std::vector<std::uint32_t> ground_scratch;  ///< GROUND points' indices (cluster contacts)
     std::vector<std::uint8_t> byte_scratch;
     std::vector<Radius> radius;  ///< per point, set by RangeDbscan
     std::vector<float> slope;    ///< per point, the surface's rise over run at it (RatePoints)
