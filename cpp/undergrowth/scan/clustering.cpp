@@ -56,9 +56,7 @@ bool TouchesGround(const ColumnData& col, const std::vector<std::uint32_t>& grou
     auto it = std::lower_bound(ground.begin(), ground.end(), c.s - reach,
                                [&col](std::uint32_t k, float v) { return col.p[k].s < v; });
     for (; it != ground.end() && col.p[*it].s <= c.s + reach; ++it) {
-        const float ds = (col.p[*it].s - c.s) / e.s;
-        const float dz = (col.p[*it].z - c.z) / e.eps;
-        if (ds * ds + dz * dz <= 1.0F) return true;
+        if (InNeighbourhood(c, e, col.p[*it])) return true;
     }
     return false;
 }

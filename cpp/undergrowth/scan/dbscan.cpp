@@ -71,11 +71,7 @@ void ForNeighbours(const ColumnData& col, const std::vector<std::uint32_t>& memb
     const PlanePoint c = col.p[members[m]];
     const Radius e = col.radius[members[m]];
     index.Query(c.s - e.s, c.s + e.s, c.z - e.eps, c.z + e.eps, [&](std::uint32_t k) {
-        if (k == m) return;
-        const PlanePoint q = col.p[members[k]];
-        const float ds = (q.s - c.s) / e.s;
-        const float dz = (q.z - c.z) / e.eps;
-        if (ds * ds + dz * dz <= 1.0F) visit(k);
+        if (k != m && InNeighbourhood(c, e, col.p[members[k]])) visit(k);
     });
 }
 
@@ -133,13 +129,6 @@ void LinkGrazing(ColumnData* col, const std::vector<std::uint32_t>& members, For
     }
 }
 
-// minPts <= 2, where every point is core and DBSCAN's clusters are the connected components
-// of "q lies in p's ellipse or p in q's". The members are binned into square cells whose
-// diagonal is below the smallest radius, so a cell's points are neighbours of each other and
-// join at once; a point then scans only the cells of its box whose component is not yet its
-// own, and stops at a cell's first neighbour. The components, and so the cluster ids, are
-// exactly those of the pairwise scan (a test holds the two equal), at a cost that no longer
-// grows with the square of a wall's returns.
 // Cluster ids by first appearance along s; points never linked are noise.
 int Number(const std::vector<std::uint32_t>& members, Forest* forest,
            const std::vector<std::uint8_t>& linked, std::vector<std::int32_t>* id) {
@@ -154,6 +143,13 @@ int Number(const std::vector<std::uint32_t>& members, Forest* forest,
     return clusters;
 }
 
+// minPts <= 2, where every point is core and DBSCAN's clusters are the connected components
+// of "q lies in p's neighbourhood or p in q's". The members are binned into square cells whose
+// diagonal is below the smallest radius, so a cell's points are neighbours of each other and
+// join at once; each cell then scans the cells within its points' radii whose component is not
+// yet its own, and stops at the first pair of points that link. The components, and so the
+// cluster ids, are exactly those of the pairwise scan (a test holds the two equal), at a cost
+// that no longer grows with the square of a wall's returns.
 class CellLinker {
 public:
     // Returns false, having done nothing, when the cells would not fit their index.
@@ -226,11 +222,6 @@ public:
         }
         // Each cell scans the cells within its points' radii that are not yet in its component,
         // testing its points against theirs until one pair links.
-        auto within = [](const PlanePoint& c, const Radius& e, const PlanePoint& q) {
-            const float ds = (q.s - c.s) / e.s;
-            const float dz = (q.z - c.z) / e.eps;
-            return ds * ds + dz * dz <= 1.0F;
-        };
         const std::size_t cells = cell_key_.size();
         for (std::size_t own = 0; own < cells; ++own) {
             float s_lo = std::numeric_limits<float>::infinity();
@@ -267,7 +258,7 @@ public:
                     if (other == own || mine == forest->Find(entries_[cell_begin_[other]].pos)) {
                         continue;
                     }
-                    if (LinkPair(col, members, own, other, within, forest, linked)) {
+                    if (LinkPair(col, members, own, other, forest, linked)) {
                         mine = forest->Find(head);
                     }
                 }
@@ -278,10 +269,8 @@ public:
 
 private:
     // Links the first pair of points of cells a and b that are neighbours, if any.
-    template <class Within>
     bool LinkPair(const ColumnData& col, const std::vector<std::uint32_t>& members, std::size_t a,
-                  std::size_t b, Within within, Forest* forest,
-                  std::vector<std::uint8_t>* linked) const {
+                  std::size_t b, Forest* forest, std::vector<std::uint8_t>* linked) const {
         for (std::size_t j = cell_begin_[a]; j < cell_begin_[a + 1]; ++j) {
             const std::uint32_t u = entries_[j].pos;
             const PlanePoint pu = col.p[members[u]];
@@ -289,7 +278,10 @@ private:
             for (std::size_t k = cell_begin_[b]; k < cell_begin_[b + 1]; ++k) {
                 const std::uint32_t v = entries_[k].pos;
                 const PlanePoint pv = col.p[members[v]];
-                if (!within(pu, eu, pv) && !within(pv, col.radius[members[v]], pu)) continue;
+                if (!InNeighbourhood(pu, eu, pv) &&
+                    !InNeighbourhood(pv, col.radius[members[v]], pu)) {
+                    continue;
+                }
                 forest->Join(u, v);
                 (*linked)[u] = (*linked)[v] = 1;
                 return true;

@@ -9,6 +9,14 @@ namespace undergrowth::scan {
 ///   eps = max(cluster.eps_min + cluster.eps_per_metre * r, cluster.eps_beams * r * spacing).
 Radius RadiusOf(const ColumnData& col, std::size_t i, const AnalysisParams& a);
 
+/// True if q lies within the neighbourhood (radius e) of c: the one test of DBSCAN's
+/// neighbours and of a cluster's ground contact.
+inline bool InNeighbourhood(const PlanePoint& c, const Radius& e, const PlanePoint& q) {
+    const float ds = (q.s - c.s) / e.s;
+    const float dz = (q.z - c.z) / e.eps;
+    return ds * ds + dz * dz <= 1.0F;
+}
+
 /// DBSCAN (minPts = cluster.min_points) over the NEAR, FAR and SKY points of the column, with
 /// point i's neighbours those within its radius, computed with union-find: core points join
 /// their neighbours, a border point joins the first core point that reaches it. Then returns of
