@@ -160,6 +160,35 @@ def test_creep_pushes_on_at_probe_speed_while_the_bumper_meets_only_vegetation()
     assert creep.evaluate(perceive(obstacle)).u.speed == pytest.approx(V.creep_speed, abs=1e-3)
 
 
+def test_creep_pushes_on_once_the_bumper_crept_through_the_field_and_felt_nothing_rigid():
+    from undergrowth.control.network import Network as Net
+    from undergrowth.sim.contact import BumperReading
+
+    net = Net(V)
+    creep = net.creep
+    at_bumper = V.front_x + creep.p.bumper_travel
+    obstacle = (at_bumper, 0.0, 2, 0.75)  # tactile, in the bumper's reach
+    free = BumperReading(0.0, False, (at_bumper, 0.0), "", False)
+    t, speeds = 0.0, []
+    while t < 10.0:  # creeping at creep speed, nothing touches the bumper
+        d = net.step(perceive(obstacle, bumper=free, speed=V.creep_speed, t=t))
+        speeds.append(d.allowed)
+        t += 0.1
+    probe_at = creep.probe_after / V.creep_speed  # [s] to creep through the field
+    assert speeds[0] == pytest.approx(V.creep_speed, abs=1e-3)
+    assert speeds[int(0.8 * probe_at / 0.1)] == pytest.approx(V.creep_speed, abs=1e-3)
+    assert speeds[-1] == pytest.approx(creep.p.probe_speed)
+    # a rigid contact starts the test over (and the back-off takes the robot)
+    hard = BumperReading(0.06, True, (at_bumper, 0.0), "rock", False)
+    net.step(perceive(obstacle, bumper=hard, speed=0.0, t=t))
+    assert creep.probed == 0.0
+    # no tactile obstacle in reach: nothing was tested
+    fresh = TactileCreep(V)
+    fresh.observe(perceive((3.0, 0.0, 2, 0.75), speed=1.0, t=0.0))
+    fresh.observe(perceive((3.0, 0.0, 2, 0.75), speed=1.0, t=1.0))
+    assert fresh.probed == 0.0
+
+
 def test_back_off_on_a_rigid_contact_inhibits_the_rest_and_asks_for_a_mark():
     net = Network(V)
     d = net.step(perceive(bumper=_Bumper(True), speed=0.05, t=0.0))
@@ -188,6 +217,25 @@ def test_back_off_after_a_stall_before_a_critical_obstacle():
         modes.append(net.step(perceive(*blocked, t=t)).mode)
         t += 0.1
     assert modes[0] == "stop" and modes[-1] == "back_off"
+
+
+def test_after_a_back_off_a_route_not_the_failed_side_chooses_the_way():
+    # an obstacle straight ahead, the path 10 deg to the left: the evasion goes left
+    ahead = ((2.8, 0.0, 3, 1.0),)
+    bearing = math.radians(10.0)
+    fresh = EvadeCritical(V).evaluate(perceive(*ahead, path_bearing=bearing)).u
+    assert fresh.curvature > 0 or fresh.crab > 0
+    # a back-off on the left side: the bare trail tries the right side first
+    evade = EvadeCritical(V)
+    evade.avoid_side, evade.side = 1, -1
+    trail = evade.evaluate(perceive(*ahead, path_bearing=bearing)).u
+    assert trail.curvature < 0 or trail.crab < 0
+    assert evade.avoid_side == 1
+    # a route replanned round the mark: its bearing decides, the side memory is dropped
+    evade.side = -1
+    routed = evade.evaluate(perceive(*ahead, path_bearing=bearing, routed=True)).u
+    assert routed.curvature > 0 or routed.crab > 0
+    assert evade.avoid_side == 0
 
 
 def test_back_off_does_not_reverse_into_a_critical_obstacle():

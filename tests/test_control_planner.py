@@ -78,6 +78,23 @@ def test_tactile_cells_are_gone_round_where_there_is_room_and_crossed_where_not(
     assert np.abs(route[:, 1]).max() < 1.0  # straight through, no pointless detour
 
 
+def test_a_tight_gap_is_taken_only_when_going_round_is_far_longer():
+    # a wall across y in [-8, 8] with a 2.0 m gap at y = 0: 0.9 m clearance passes it (the
+    # centre line 0.1 m clear), the comfort zone (1.2 m) does not
+    wall = np.vstack([_wall(5.0, -8.0, -1.0), _wall(5.0, 1.0, 8.0)])
+    grid = Grid.from_points(wall, (5.0, 0.0), 10.0, 0.2)
+    tight = plan(grid, (0.0, 0.0), (10.0, 0.0), clearance=0.9)
+    assert np.abs(tight[np.argmin(np.abs(tight[:, 0] - 5.0))][1]) < 0.3  # through the gap
+    roomy = plan(grid, (0.0, 0.0), (10.0, 0.0), clearance=0.9, comfort=1.2)
+    assert np.abs(roomy[:, 1]).max() > 8.0 + 1.2 - 0.2  # round the wall's end instead
+    assert _min_distance(roomy, wall) >= 1.2 - 0.15
+    long_wall = np.vstack([_wall(5.0, -9.8, -1.0), _wall(5.0, 1.0, 9.8)])
+    grid = Grid.from_points(long_wall, (5.0, 0.0), 10.0, 0.2)
+    squeeze = plan(grid, (0.0, 0.0), (10.0, 0.0), clearance=0.9, comfort=1.2)
+    assert np.hypot(*(squeeze[-1] - (10.0, 0.0))) < 0.2  # no way round: the gap after all
+    assert np.abs(squeeze[:, 1]).max() < 0.5
+
+
 def test_routes_are_made_of_neighbouring_cells():
     wall = _wall(5.0, -3.0, 3.0)
     grid = Grid.from_points(wall, (5.0, 0.0), 10.0, 0.2)
@@ -104,3 +121,34 @@ def test_the_truth_system_sees_what_no_sensor_sees():
     front = truth.sensors["front/critical"]
     k = int(np.argmin(np.abs(front.angles)))
     assert front.distance[k] == pytest.approx(5.0 - 0.3 - 0.4, abs=0.25)  # footprint to bark
+
+
+class _Cells:
+    """A perception for the Router: fixed critical cells, no tactile ones."""
+
+    def __init__(self, critical):
+        self.critical = np.asarray(critical, dtype=float).reshape(-1, 2)
+
+    def route_cells(self):
+        return self.critical, np.zeros((0, 2))
+
+
+def test_the_route_keeps_its_side_of_an_obstacle_when_both_sides_cost_about_the_same():
+    from undergrowth.control.loop import PathSensor, Router
+    from undergrowth.control.vehicle import ControlParams
+
+    disc = np.array([(8.0 + 0.8 * math.cos(a), 0.8 * math.sin(a))
+                     for a in np.linspace(0, 2 * math.pi, 60)])  # fmt: skip
+    world = _Cells(disc)
+
+    def side(router):
+        way = router.route.w
+        return np.sign(way[np.argmin(np.abs(way[:, 0] - 8.0))][1])
+
+    for keep, expect in ((0.5, 1.0), (0.0, -1.0)):
+        trail = PathSensor(np.array([(0.0, 0.0), (40.0, 0.0)]), 3.0)
+        router = Router(ControlParams(route_keep=keep), trail)
+        router.replan(world, 1.0, 0.5)  # left of the trail: round the left side
+        assert router.route is not None and side(router) == 1.0
+        router.replan(world, 1.0, -0.5)  # now right of it
+        assert side(router) == expect  # kept (hysteresis), or flipped without it

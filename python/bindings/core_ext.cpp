@@ -326,8 +326,8 @@ nb::object MapQuery(const ug::memory::GridMap& m, double x, double y) {
         nb::dict pd;
         pd["slot"] = slots[k];
         pd["type"] = p.type;
-        pd["bottom"] = p.bottom;
-        pd["top"] = p.top;
+        pd["bottom"] = m.Bottom(f, p);
+        pd["top"] = m.Top(f, p);
         pd["object"] = m.Root(p.object);
         pd["hits"] = p.hits;
         pd["stamp"] = p.stamp;

@@ -239,10 +239,16 @@ int GridMap::MarkCritical(double x, double y, double radius, double stamp) {
             const Index idx{r, c};
             const Vec3 centre = CentreOf(idx);
             if (std::hypot(centre.x - x, centre.y - y) > radius) continue;
-            ObjectPart& part = fields_[Storage(idx)].parts[static_cast<int>(Slot::kSolid)];
+            Field& field = fields_[Storage(idx)];
+            ObjectPart& part = field.parts[static_cast<int>(Slot::kSolid)];
+            const float top = part.Empty() ? 0.0F : Top(field, part);
+            const float ground = std::isfinite(field.ground.elevation) ? field.ground.elevation
+                                 : part.Empty()                        ? 0.0F
+                                                                       : part.z_ground;
             if (part.Empty()) part.object = NewObject(ElementOf(idx));
-            part.bottom = 0.0F;
-            part.top = std::max(part.top, static_cast<float>(config_.vehicle.height));
+            part.z_ground = ground;
+            part.z_bottom = ground;
+            part.z_top = ground + std::max(top, static_cast<float>(config_.vehicle.height));
             part.type = Obstacle::kInsurmountable;
             part.stamp = static_cast<float>(stamp);
             part.hits = std::max<std::uint16_t>(part.hits, 1);

@@ -46,10 +46,15 @@ struct GroundInfo {
     std::uint16_t scans = 0;                                    ///< scans that saw it
 };
 
-/// One object's share of a field in one slot.
+/// One object's share of a field in one slot. Its returns are kept as world elevations and
+/// read as heights over the field's ground as the map knows it now (``GridMap::Bottom``,
+/// ``GridMap::Top``), so a better ground estimate corrects the parts seen over a wrong one.
 struct ObjectPart {
-    float bottom = 0.0F;       ///< [m] height over ground of its lowest return
-    float top = 0.0F;          ///< [m] height over ground of its highest return
+    float z_bottom = 0.0F;  ///< [m] world z of its lowest return
+    float z_top = 0.0F;     ///< [m] world z of its highest return
+    /// [m] world z of the ground its lowest return was seen over (the scan's surface there):
+    /// the reference while the field's own ground is unknown
+    float z_ground = 0.0F;
     float stamp = 0.0F;        ///< [s] last observation
     std::int32_t object = -1;  ///< object id; -1: the slot is empty
     std::uint32_t frame = 0;   ///< frame counter of the last observation
@@ -88,8 +93,9 @@ struct MapFrame {
 /// Per-frame accumulation of the returns that fall into one field (internal to GridMap).
 struct FrameCell {
     struct Part {
-        float lo = std::numeric_limits<float>::infinity();
+        float lo = std::numeric_limits<float>::infinity();  ///< [m] world z
         float hi = -std::numeric_limits<float>::infinity();
+        float ground = 0.0F;  ///< [m] world z of the scan's surface under the lowest return
         int count = 0;
         Obstacle type = Obstacle::kNone;
         std::int32_t cluster = -1;
@@ -149,6 +155,10 @@ public:
 
     // ---- reading ---------------------------------------------------------------------------
     FieldSummary Summary(Index idx) const;
+    /// [m] height over the field's ground (its elevation if known, else the ground the part
+    /// was seen over) of a part's lowest and highest return.
+    float Bottom(const Field& f, const ObjectPart& part) const;
+    float Top(const Field& f, const ObjectPart& part) const;
     /// Effective type of the part in `slot` after the vegetation estimate (kNone if empty);
     /// optionally its vegetation estimate and permeability (NaN where they do not apply).
     Obstacle EffectiveType(Index idx, int slot, float* vegetation = nullptr,

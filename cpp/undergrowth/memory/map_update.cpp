@@ -3,7 +3,11 @@
 // Newer evidence updates older as follows. Ground: the first scan sets a field's elevation,
 // slope and roughness; each later scan moves them by map.ground_update towards its own
 // (exponential update). Obstacle parts: a slot keeps the union of all evidence, lowest bottom
-// and highest top, and the most severe type seen; returns accumulate in `hits`. Flexible or
+// and highest top, and the most severe type seen; returns accumulate in `hits`. Bottom and top
+// are kept as world elevations and read over the field's ground as it is known when the map
+// is read (GridMap::Bottom), not over the ground of the scan that saw them: a scan whose
+// surface stepped onto a canopy's underside from afar put the canopy's returns below the
+// robot's height, and once the field's ground is seen they read as high as they are. Flexible or
 // solid is then decided afresh whenever the map is read, from the scans' verdict and the voxel
 // statistics together (see Summary), so a bush that beams keep passing turns from TACTILE to
 // VEGETATION as the passes accumulate, and a "grass" that never lets a beam through turns
@@ -83,8 +87,11 @@ void GridMap::Accumulate(const MapFrame& f) {
         }
         if (obstacle == Obstacle::kNone || !InWorld(f.height[i])) continue;  // NaN or absurd
         Cell::Part& part = cell.parts[static_cast<int>(SlotOf(obstacle))];
-        part.lo = std::min(part.lo, f.height[i]);
-        part.hi = std::max(part.hi, f.height[i]);
+        if (p[2] < part.lo) {
+            part.lo = p[2];
+            part.ground = p[2] - f.height[i];
+        }
+        part.hi = std::max(part.hi, p[2]);
         ++part.count;
         if (Severity(obstacle) > Severity(part.type)) part.type = obstacle;
         if (part.cluster < 0) part.cluster = f.cluster[i];
@@ -127,14 +134,18 @@ void GridMap::UpdateParts(Index idx, std::size_t s, const Cell& cell, double sta
         ObjectPart& part = fields_[s].parts[k];
         if (part.Empty()) {
             part.object = object;
-            part.bottom = seen.lo;
-            part.top = seen.hi;
+            part.z_bottom = seen.lo;
+            part.z_top = seen.hi;
+            part.z_ground = seen.ground;
             part.type = seen.type;
             part.hits = 0;
         } else {
             Join(part.object, object);
-            part.bottom = std::min(part.bottom, seen.lo);
-            part.top = std::max(part.top, seen.hi);
+            if (seen.lo < part.z_bottom) {
+                part.z_bottom = seen.lo;
+                part.z_ground = seen.ground;
+            }
+            part.z_top = std::max(part.z_top, seen.hi);
             if (Severity(seen.type) > Severity(part.type)) part.type = seen.type;
         }
         part.hits = Saturate(part.hits + seen.count);

@@ -9,6 +9,11 @@
 // TACTILE, TACTILE parts that beams keep passing turn VEGETATION. Critical types never change:
 // the paper keeps overhangs and insurmountable structure critical even if flexible.
 //
+// An OVERHANGING or INSURMOUNTABLE part whose bottom lies above the robot (config SkyMin: its
+// height and the scan's sky margin) over the field's ground as known when the map is read is
+// HARMLESS_OVERHANG: parts keep world elevations (see map_update.cpp), so a canopy a scan put
+// low over a wrong surface rises to its height once the field's ground is seen.
+//
 // An OVERHANGING part whose bottom lies no more than one voxel above the top of the field's
 // ground-contact structure (its vegetation or TACTILE part) overhangs nothing: it is the upper
 // part of that structure (a bush's bulging fringe, seen with free space beneath it in one
@@ -45,22 +50,33 @@ float RateGround(const GroundInfo& g, const Config& c) {
 
 }  // namespace
 
+float GridMap::Bottom(const Field& f, const ObjectPart& part) const {
+    const float ground = std::isfinite(f.ground.elevation) ? f.ground.elevation : part.z_ground;
+    return part.z_bottom - ground;
+}
+
+float GridMap::Top(const Field& f, const ObjectPart& part) const {
+    const float ground = std::isfinite(f.ground.elevation) ? f.ground.elevation : part.z_ground;
+    return part.z_top - ground;
+}
+
 bool GridMap::RestsOnContact(const Field& f, const ObjectPart& overhang) const {
     const ObjectPart& veg = f.parts[static_cast<int>(Slot::kVegetation)];
     const ObjectPart& solid = f.parts[static_cast<int>(Slot::kSolid)];
     float top = -std::numeric_limits<float>::infinity();
-    if (!veg.Empty()) top = std::max(top, veg.top);
-    if (!solid.Empty() && !IsCritical(solid.type)) top = std::max(top, solid.top);
-    return overhang.bottom <= top + static_cast<float>(vsize_);
+    if (!veg.Empty()) top = std::max(top, Top(f, veg));
+    if (!solid.Empty() && !IsCritical(solid.type)) top = std::max(top, Top(f, solid));
+    return Bottom(f, overhang) <= top + static_cast<float>(vsize_);
 }
 
 float GridMap::Vegetation(const Field& f, int slot, std::size_t s, float* permeability) const {
     const ObjectPart& part = f.parts[slot];
     // Clamped in double before the casts: a part's heights come from the caller's data.
     const double top = vox_ - 1;
-    const int k0 = static_cast<int>(
-        std::min(top + 1.0, std::max(0.0, std::floor(std::max(part.bottom, 0.0F) / vsize_))));
-    const int k1 = static_cast<int>(std::min(top, std::max(-1.0, std::floor(part.top / vsize_))));
+    const double lo = std::max(0.0F, Bottom(f, part));
+    const double hi = Top(f, part);
+    const int k0 = static_cast<int>(std::min(top + 1.0, std::max(0.0, std::floor(lo / vsize_))));
+    const int k1 = static_cast<int>(std::min(top, std::max(-1.0, std::floor(hi / vsize_))));
     double hits = 0.0;
     double passes = 0.0;
     for (int k = k0; k <= k1; ++k) {
@@ -82,6 +98,12 @@ Obstacle GridMap::EffectiveType(Index idx, int slot, float* vegetation, float* p
     float p = std::nanf("");
     Obstacle type = part.Empty() ? Obstacle::kNone : part.type;
     if (type == Obstacle::kOverhanging && RestsOnContact(fields_[s], part)) type = Obstacle::kNone;
+    // Structure that starts above the robot over the ground as now known (a canopy's underside
+    // that a scan saw over a surface too high) is overhead: harmless.
+    if ((type == Obstacle::kOverhanging || type == Obstacle::kInsurmountable) &&
+        Bottom(fields_[s], part) > static_cast<float>(config_.SkyMin())) {
+        type = Obstacle::kHarmlessOverhang;
+    }
     if (!part.Empty() && (slot == static_cast<int>(Slot::kVegetation) ||
                           (slot == static_cast<int>(Slot::kSolid) && type == Obstacle::kTactile))) {
         v = Vegetation(fields_[s], slot, s, &p);
@@ -114,12 +136,13 @@ FieldSummary GridMap::Summary(Index idx) const {
         float permeability = std::nanf("");
         const Obstacle type = EffectiveType(idx, k, &vegetation, &permeability);
         if (type == Obstacle::kNone) continue;  // an overhang resting on the structure below
-        out.rating = std::max(out.rating, RateType(type, part.top, config_));
+        const float top = Top(f, part);
+        out.rating = std::max(out.rating, RateType(type, top, config_));
         if (Severity(type) > Severity(out.type)) {
             out.type = type;
             out.vegetation = vegetation;
             out.permeability = permeability;
-            out.top = part.top;
+            out.top = top;
             out.object = Find(part.object);
         }
     }

@@ -217,8 +217,10 @@ TEST(GridMapGrouping, TraversableAndObstacleStructureNeverMergeAndStackInOneFiel
     ASSERT_FALSE(grass.Empty());
     ASSERT_FALSE(branch.Empty());
     EXPECT_NE(m.Root(grass.object), m.Root(branch.object));
-    EXPECT_FLOAT_EQ(branch.bottom, 1.2F);
-    EXPECT_FLOAT_EQ(grass.top, 0.4F);
+    Index idx;
+    ASSERT_TRUE(m.IndexOf(2.1, 2.1, &idx));
+    EXPECT_FLOAT_EQ(m.Bottom(m.At(idx), branch), 1.2F);
+    EXPECT_FLOAT_EQ(m.Top(m.At(idx), grass), 0.4F);
     EXPECT_EQ(SummaryAt(m, 2.1, 2.1).type, Obstacle::kOverhanging);  // the worst part
 }
 
@@ -247,6 +249,40 @@ TEST(GridMapGrouping, AnOverhangStartingAtTheTopOfABushIsTheBushsFringe) {
     d.Object(3.1, 2.1, 0.95, Obstacle::kOverhanging, 3);
     m.Insert(d.Frame());
     EXPECT_EQ(SummaryAt(m, 3.1, 2.1).type, Obstacle::kOverhanging);
+}
+
+TEST(GridMapGrouping, PartsReadOverTheGroundAsNowKnown) {
+    // A scan from afar put its surface 0.8 m too high under a canopy: the canopy's underside
+    // at 2.2 m came out 1.4 m over that surface, below the robot, and INSURMOUNTABLE (one
+    // cluster with the trunk).
+    GridMap m{Config()};
+    m.Recentre(0.5, 0.5);
+    FrameBuilder far;
+    far.Object(2.1, 2.1, 1.4, Obstacle::kInsurmountable, 0, 0.8)
+        .Object(2.1, 2.1, 1.6, Obstacle::kInsurmountable, 0, 0.8);
+    m.Insert(far.Frame());
+    Index idx;
+    ASSERT_TRUE(m.IndexOf(2.1, 2.1, &idx));
+    const ObjectPart& canopy = m.At(idx).parts[static_cast<int>(Slot::kSolid)];
+    EXPECT_FLOAT_EQ(m.Bottom(m.At(idx), canopy), 1.4F);  // the field's ground is not known yet
+    EXPECT_EQ(SummaryAt(m, 2.1, 2.1).type, Obstacle::kInsurmountable);
+    // Closer, the field's own ground is seen at 0: the canopy starts 2.2 m over it, above the
+    // robot (2.0 m): overhead, harmless.
+    FrameBuilder near;
+    near.Ground(2.1, 2.1, 0.0).Ground(2.12, 2.1, 0.0);
+    m.Insert(near.Frame());
+    EXPECT_FLOAT_EQ(m.Bottom(m.At(idx), canopy), 2.2F);
+    EXPECT_FLOAT_EQ(m.Top(m.At(idx), canopy), 2.4F);
+    EXPECT_EQ(SummaryAt(m, 2.1, 2.1).type, Obstacle::kHarmlessOverhang);
+    EXPECT_FALSE(IsCritical(SummaryAt(m, 2.1, 2.1).type));
+    // A trunk seen over the right surface stays insurmountable.
+    FrameBuilder trunk;
+    trunk.Ground(3.1, 2.1, 0.5)
+        .Object(3.1, 2.1, 0.2, Obstacle::kInsurmountable, 1, 0.5)
+        .Object(3.1, 2.1, 2.5, Obstacle::kInsurmountable, 1, 0.5);
+    m.Insert(trunk.Frame());
+    EXPECT_EQ(SummaryAt(m, 3.1, 2.1).type, Obstacle::kInsurmountable);
+    EXPECT_NEAR(SummaryAt(m, 3.1, 2.1).top, 2.5F, 1e-5);
 }
 
 Config EveryBeam() {

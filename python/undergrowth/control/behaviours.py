@@ -66,7 +66,8 @@ class Perception:
     baseline's); bumper: ``sim.contact.BumperReading`` (or any object with ``deflection``,
     ``rigid``, ``point``); path_bearing [rad] and path_distance [m]: the look-ahead point of
     the path in the vehicle frame; goal_distance [m]; speed [m/s], curvature [1/m] and crab
-    angle [rad] the vehicle drives now; t [s]."""
+    angle [rad] the vehicle drives now; t [s]; routed: the path is a route the navigation
+    layer planned round the critical cells of the map (marks included), not the bare trail."""
 
     sensors: dict[str, Any]
     bumper: Any = None
@@ -77,6 +78,7 @@ class Perception:
     curvature: float = 0.0
     t: float = 0.0
     crab: float = 0.0
+    routed: bool = False
     _points: dict[bool, np.ndarray] = field(default_factory=dict, repr=False)
 
     def points(self, critical: bool, vehicle: Any) -> np.ndarray:
@@ -322,13 +324,37 @@ class TactileCreep(Behaviour):
     creep so the bumper can test it (paper Sec. III). The bumper meets it at
     vehicle.creep_speed; farther off the speed is that from which braking at creep_decel
     reaches creep_speed at the bumper (its spring travel ahead of the footprint, less a
-    field's half width, 0.1 m, for where in its field the obstacle stands). While the bumper
-    is pushed only by yielding vegetation (deflected, not rigid), the test has answered:
-    probe_speed."""
+    field's half width, 0.1 m, for where in its field the obstacle stands). The test has
+    answered, and the robot pushes on at probe_speed, while the bumper is pushed only by
+    yielding vegetation (deflected, not rigid), or once it has crept through the whole field
+    of the obstacle in its reach (its travel and the field, probe_after [m]) and felt nothing
+    rigid: there was nothing solid where the map put it (grass too soft to deflect the spring,
+    or no obstacle at all). A rigid contact, or no tactile obstacle in reach, starts over."""
 
     name = "tactile_creep"
     limits_speed = True
     FIELD_HALF = 0.1  # [m] half a map field: the obstacle may stand anywhere in its field
+
+    def __init__(self, vehicle: Any, params: ControlParams | None = None) -> None:
+        super().__init__(vehicle, params)
+        self.probed = 0.0  # [m] crept with a tactile obstacle in the bumper's reach, no rigid
+        self._last_t: float | None = None
+
+    @property
+    def probe_after(self) -> float:
+        return self.p.bumper_travel + 2.0 * self.FIELD_HALF
+
+    def observe(self, p: Perception) -> None:
+        """Counts the distance crept with a tactile obstacle in the bumper's reach (once per
+        cycle, before ``evaluate``)."""
+        dt = 0.0 if self._last_t is None else max(p.t - self._last_t, 0.0)
+        self._last_t = p.t
+        reach = self.p.bumper_travel + self.FIELD_HALF
+        rigid = p.bumper is not None and p.bumper.rigid
+        if rigid or self._distance(p) > reach or p.speed < 0.0:
+            self.probed = 0.0
+        else:
+            self.probed += p.speed * dt
 
     def _distance(self, p: Perception) -> float:
         pts = p.points(False, self.vehicle)
@@ -343,6 +369,8 @@ class TactileCreep(Behaviour):
         creep = self.vehicle.creep_speed
         b = p.bumper
         if b is not None and not b.rigid and getattr(b, "deflection", 0.0) > 0.0:
+            return Command(max(creep, self.p.probe_speed), 0.0)
+        if self.probed >= self.probe_after and not (b is not None and b.rigid):
             return Command(max(creep, self.p.probe_speed), 0.0)
         gap = max(self._distance(p) - self.p.bumper_travel - self.FIELD_HALF, 0.0)
         return Command(math.sqrt(creep * creep + 2.0 * self.p.creep_decel * gap), 0.0)
@@ -425,6 +453,8 @@ class EvadeCritical(Behaviour):
         cost = cost + 0.15 * (crab != 0.0)
         cost = cost + 0.5 * (need - np.minimum(wider, need)) / need  # keep clear where it can
         side = np.sign(heading)
+        if p.routed and self.avoid_side != 0:  # the route was replanned round the mark:
+            self.side = self.avoid_side = 0  # it, not the side that failed, says where to go
         if self.side != 0:
             cost = cost + 0.35 * (side == -self.side)
         if self.avoid_side != 0:

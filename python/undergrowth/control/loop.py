@@ -159,8 +159,13 @@ class Router:
         grid = Grid.from_points(critical, (x, y), half, p.route_resolution, tactile, self.fence)
         off = distance_to_polyline(grid, self.trail.w) - p.route_corridor
         extra = p.off_trail_cost * np.clip(off / max(p.route_corridor, 1e-3), 0.0, 1.0)
+        if self.route is not None and p.route_keep > 0.0:
+            # hysteresis: the way already taken costs less, so two ways of about the same cost
+            # round an obstacle do not take turns (the robot stopped and backed off between them)
+            extra = extra - p.route_keep * _near_cells(grid, self.route.w)
         way = plan(grid, (x, y), (float(target[0]), float(target[1])), p.route_clearance,
-                   extra=extra)  # fmt: skip
+                   extra=extra, comfort=p.route_comfort,
+                   squeeze_cost=p.route_squeeze_cost)  # fmt: skip
         reach = p.route_clearance + 2.0 * p.route_resolution
         if way is None or len(way) < 2 or np.hypot(*(way[-1] - target)) > reach:
             self.route = None  # no way to the target: the behaviours feel it out
@@ -175,6 +180,23 @@ class Router:
         sensor = self.route if self.route is not None else self.trail
         bearing, dist, _ = sensor.read(st.x, st.y, st.yaw)
         return bearing, dist
+
+
+def _near_cells(grid: Any, way: np.ndarray) -> np.ndarray:
+    """1.0 on the grid's cells a polyline of neighbouring cell centres (a route) runs through
+    and on their 8 neighbours, else 0.0."""
+    ny, nx = grid.critical.shape
+    w = np.asarray(way, dtype=float).reshape(-1, 2)
+    c = np.floor((w[:, 0] - grid.x0) / grid.resolution).astype(np.int64)
+    r = np.floor((w[:, 1] - grid.y0) / grid.resolution).astype(np.int64)
+    on = np.zeros((ny + 2, nx + 2), bool)
+    ok = (r >= 0) & (r < ny) & (c >= 0) & (c < nx)
+    on[r[ok] + 1, c[ok] + 1] = True
+    near = np.zeros((ny, nx), bool)
+    for dr in (-1, 0, 1):
+        for dc in (-1, 0, 1):
+            near |= on[1 + dr : 1 + dr + ny, 1 + dc : 1 + dc + nx]
+    return near.astype(float)
 
 
 class _Collisions:
@@ -268,13 +290,16 @@ def drive(
         bearing, dist, to_goal = path.read(st.x, st.y, st.yaw)
         if router is not None:
             bearing, dist = router.read(perception, st, t)
+        routed = router is not None and router.route is not None
         per = Perception(perception.sensors, reading, bearing, dist, to_goal, st.u,
-                         vehicle.curvature(), t, vehicle.crab())  # fmt: skip
+                         vehicle.curvature(), t, vehicle.crab(), routed)  # fmt: skip
         decision = network.step(per)
         ts.append(t), xy.append((st.x, st.y)), yaws.append(st.yaw), speeds.append(st.u)
         res.mode.append(decision.mode)
         if decision.mark is not None and np.all(np.isfinite(decision.mark)):
             perception.mark_critical(decision.mark[0], decision.mark[1], p.mark_radius, t)
+            if router is not None:
+                router.last = -math.inf  # replan round the mark at once
             res.events.append((t, "contact", *decision.mark))
         if pending and path.s >= pending[0] and on_checkpoint is not None:
             on_checkpoint(len(checkpoints or []) - len(pending), perception, pose)

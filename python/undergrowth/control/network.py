@@ -61,6 +61,7 @@ class Network:
 
     def step(self, p: Perception) -> Decision:
         self.back.observe(p, self._stopped)
+        self.creep.observe(p)
         back = self.back.evaluate(p)
         mark, self.back.mark = self.back.mark, None
         slow = self.slow.evaluate(p, back.a)

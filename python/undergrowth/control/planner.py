@@ -122,14 +122,17 @@ def distance_cells(critical: np.ndarray, limit: int) -> np.ndarray:
 def plan(
     grid: Grid, start: tuple[float, float], target: tuple[float, float], clearance: float,
     band: float = 1.5, near_cost: float = 3.0, tactile_cost: float = 8.0,
-    extra: np.ndarray | None = None,
+    extra: np.ndarray | None = None, comfort: float = 0.0, squeeze_cost: float = 20.0,
 ) -> np.ndarray | None:  # fmt: skip
     """World (x, y) waypoints (K, 2) from start to the reachable cell nearest target, or None
     if the start is boxed in. Cells within clearance [m] of a critical cell are blocked (the
     start's own blocked zone is left through its cheapest way out); within clearance of a
     tactile cell they cost tactile_cost more per metre (a bumper test is slow: go round when
     there is room). extra: a cost per metre added to every cell (the grid's shape), e.g. for
-    leaving the trail."""
+    leaving the trail. comfort [m]: cells closer than this to a critical cell (but not blocked)
+    cost squeeze_cost more per metre: a gap the behaviours' evasion would still call blocked
+    (its corridor is wider than the blocked zone) is taken only when going round is far longer
+    (squeeze_cost times the squeeze's length)."""
     res = grid.resolution
     hard = int(math.ceil(clearance / res))
     soft = hard + max(1, int(math.ceil(band / res)))
@@ -138,6 +141,8 @@ def plan(
     cost = 1.0 + near_cost * np.clip((soft - dist) / max(soft - hard, 1), 0.0, 1.0)
     if grid.tactile is not None and grid.tactile.any():
         cost = cost + tactile_cost * (distance_cells(grid.tactile, hard) * res < clearance)
+    if comfort > clearance:
+        cost = cost + squeeze_cost * (dist * res < comfort)
     if extra is not None:
         cost = cost + extra
     cost = np.where(blocked, np.inf, cost) * res

@@ -74,6 +74,15 @@ class ControlParams:
     replan_period: float = 1.0
     route_horizon: float = 15.0  # [m] the route leads to the trail point this far ahead
     route_clearance: float = 0.9  # [m] the route's centre line keeps this far off critical cells
+    # [m] closer than this to a critical cell the route costs route_squeeze_cost more per
+    # metre: the evasion's corridor (half width + corridor_margin, 0.9 m, on field centres)
+    # calls a gap blocked that the route's 0.9 m still passes, and the two fought (the route
+    # led into the gap, the evasion turned away, stopped and backed off: docs/control.md)
+    route_comfort: float = 1.2
+    route_squeeze_cost: float = 10.0
+    # [per m] less on the cells of the route taken (and beside it): two ways of about the same
+    # cost round an obstacle took turns each replan, the robot stopping and backing off between
+    route_keep: float = 0.5
     route_resolution: float = 0.2  # [m] cells of the route's grid (the map's: 0.4 m cells
     # round the clearance up by up to a cell, which closed the forest trail's bush squeeze)
     route_corridor: float = 2.0  # [m] from the trail, free; beyond it the cost grows
