@@ -238,33 +238,6 @@ def test_after_a_back_off_a_route_not_the_failed_side_chooses_the_way():
     assert evade.avoid_side == 0
 
 
-def test_backing_off_with_the_path_to_a_side_is_a_three_point_turn():
-    back = BackOff(V)
-    back.remaining = 2.0
-    left = perceive(path_bearing=math.radians(100.0))
-    u = back.evaluate(left).u
-    assert u.speed < 0 and u.curvature < 0  # reversing at -k swings the nose left
-    assert back.evaluate(perceive(path_bearing=math.radians(-100.0))).u.curvature > 0
-    assert back.evaluate(perceive(path_bearing=0.1)).u.curvature == 0.0  # ahead: straight
-    # the rear swings right while the nose turns left: not with a trunk behind on the right
-    rear_x = V.front_x - V.length
-    trunk = (rear_x - 0.4, -0.9, 3, 1.0)
-    assert back.evaluate(perceive(trunk, path_bearing=math.radians(100.0))).u.curvature == 0.0
-
-
-def test_the_body_keeps_clear_of_solid_obstacles_the_bumper_cannot_test():
-    # a critical obstacle ahead, the path a little to the left: the evasion turns left
-    ahead = (2.8, 0.0, 3, 1.0)
-    bearing = math.radians(15.0)
-    free = EvadeCritical(V).evaluate(perceive(ahead, path_bearing=bearing)).u
-    assert free.curvature > 0.05 or free.crab > 0
-    # a TACTILE trunk beside the rear on the right: a left turn swings the rear into it
-    rear_x = V.front_x - V.length
-    trunk = (rear_x + 0.2, -(0.5 * V.width + 0.1), 2, 0.75)
-    boxed = EvadeCritical(V).evaluate(perceive(ahead, trunk, path_bearing=bearing)).u
-    assert not (boxed.crab == 0.0 and boxed.curvature > 0.05)
-
-
 def test_back_off_does_not_reverse_into_a_critical_obstacle():
     back = BackOff(V)
     back.remaining = 1.0

@@ -175,13 +175,12 @@ def clearance(
     pivot blocks (0) a turn towards it, and one behind the pivot a turn away from it: the
     rear swings out of the turn and would sweep into it."""
     many = np.ndim(curvature) > 0
-    ks = np.atleast_1d(curvature)
     if len(points) == 0:
-        free = np.full(len(ks), np.inf)
-    else:
-        along, lateral = corridor(points, ks, half_width, front_x)
-        block = (lateral <= half_width) & (along > -front_x)
-        free = np.where(block, np.maximum(along, 0.0), np.inf).min(axis=1)
+        return np.full(np.shape(curvature), np.inf) if many else math.inf
+    ks = np.atleast_1d(curvature)
+    along, lateral = corridor(points, ks, half_width, front_x)
+    block = (lateral <= half_width) & (along > -front_x)
+    free = np.where(block, np.maximum(along, 0.0), np.inf).min(axis=1)
     if body is not None:
         pivot = body[3]
         x, y, beside = _beside(points, body, front_x)
@@ -196,12 +195,8 @@ def clearance(
 
 
 def _beside(points: np.ndarray, body: Any, front_x: float):
-    """(x, y, mask) of the points beside the footprint closer than body's margin; body[4],
-    if given, holds the points to test instead (the sides have no bumper: there every solid
-    obstacle counts, not only the critical ones)."""
+    """(x, y, mask) of the points beside the footprint closer than body's margin."""
     rear_x, hw, margin = body[:3]
-    if len(body) > 4 and body[4] is not None:
-        points = body[4]
     x, y = points[:, 0], points[:, 1]
     return x, y, (x >= rear_x) & (x <= front_x) & (np.abs(y) - hw < margin)
 
@@ -229,7 +224,7 @@ def crab_clearance(
         x, y = points[:, 0] - front_x, points[:, 1]
         turned = np.column_stack([c * x + s * y + front_x, -s * x + c * y])
         out[k] = clearance(turned, 0.0, half_width, front_x)
-    if body is not None and (len(points) or (len(body) > 4 and body[4] is not None)):
+    if body is not None and len(points):
         _, y, beside = _beside(points, body, front_x)
         for side in (1.0, -1.0):
             if np.any(beside & (np.sign(y) == side)):
@@ -412,19 +407,11 @@ class EvadeCritical(Behaviour):
         self.side = 0  # +1 left, -1 right, 0 undecided
         self.avoid_side = 0  # a side that failed (set by BackOff): try the other one first
 
-    def _body(self, p: Perception) -> tuple:
-        """The body's turning check over every solid obstacle (rated 0.5 or more, critical or
-        to test with the bumper): the bumper tests what the nose meets, but the sides have
-        none, and the rear swinging out of a turn met a trunk the map held TACTILE (its
-        returns ended below the robot's height)."""
-        pts = p.points(False, self.vehicle)
-        return (*self.body, pts[pts[:, 2] >= 0.5] if len(pts) else pts)
-
     def _blocked(self, p: Perception) -> float:
         pts = p.points(True, self.vehicle)
         k = 2.0 * math.sin(p.path_bearing) / max(p.path_distance, 1e-3)
         return min(
-            clearance(pts, k, self.half_width, self.vehicle.front_x, self._body(p)),
+            clearance(pts, k, self.half_width, self.vehicle.front_x, self.body),
             path_clearance(pts, p.curvature, p.crab, self.half_width, self.vehicle.front_x),
         )
 
@@ -448,9 +435,8 @@ class EvadeCritical(Behaviour):
         hws = (self.half_width, w, w + self.p.squeeze_margin)
         wider = np.full(len(curv), need)
         squeeze = False
-        guard = self._body(p)
         for level, hw in enumerate(hws):
-            body = guard if level < len(hws) - 1 else None  # squeezing: sides brush
+            body = self.body if level < len(hws) - 1 else None  # squeezing: sides brush
             free = np.concatenate([clearance(pts, curv[:nb], hw, fx, body),
                                    crab_clearance(pts, self.crabs, hw, fx, body)])  # fmt: skip
             squeeze = level == len(hws) - 1
@@ -496,9 +482,7 @@ class BackOff(Behaviour):
     """The bumper reports a rigid contact, or a critical obstacle has kept the robot stopped
     for stall_time: back off backoff_distance (unless the rear map is blocked), ask for the
     contact to be marked critical in the map (``mark``), and make the evasion try the other
-    side next time. Where the path lies well to a side, the back-off is a three-point turn's
-    reverse leg (``turn``): a robot boxed in before an obstacle, its path to the side, backed
-    off straight and met the same obstacle again."""
+    side next time."""
 
     name = "back_off"
 
@@ -554,30 +538,8 @@ class BackOff(Behaviour):
             return 0.0
         return 1.0
 
-    def turn(self, p: Perception) -> float:
-        """[1/m] curvature of the back-off: where the path lies more than backoff_turn_from to
-        a side, a three-point turn's reverse leg, steered so the nose swings towards the path
-        (reversing at curvature -k turns the heading like driving forward at +k), unless a
-        critical obstacle stands beside the body or behind it on the side the rear swings to
-        (the rear swings away from the turn, on RAVON's counter-phase steering)."""
-        b = p.path_bearing
-        if abs(b) <= self.p.backoff_turn_from or self.p.backoff_curvature <= 0.0:
-            return 0.0
-        side = math.copysign(1.0, b)  # the nose turns to this side, the rear to the other
-        pts = p.points(True, self.vehicle)
-        if len(pts):
-            v = self.vehicle
-            rear_x, hw = v.front_x - v.length, 0.5 * v.width
-            x, y = pts[:, 0], pts[:, 1]
-            swing = -side * y  # > 0 on the side the rear swings to
-            beside = (x >= rear_x) & (x <= v.front_x) & (np.abs(y) - hw < self.p.side_margin)
-            behind = (x < rear_x) & (x > rear_x - 1.0) & (swing > -hw) & (swing < hw + 1.0)
-            if np.any(beside) or np.any(behind):
-                return 0.0
-        return -side * self.p.backoff_curvature
-
     def output(self, p: Perception) -> Command:
-        return Command(-self.p.reverse_speed, self.turn(p))
+        return Command(-self.p.reverse_speed, 0.0)
 
 
 def weighted_fusion(states: list[State]) -> tuple[float, Command]:

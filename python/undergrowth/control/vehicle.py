@@ -68,10 +68,6 @@ class ControlParams:
     reverse_speed: float = 0.4  # [m/s] backing off
     backoff_distance: float = 2.5  # [m] how far to back off after a contact or a stall
     stall_time: float = 2.0  # [s] stopped this long by a critical obstacle: back off
-    # the back-off turns (a three-point turn's reverse leg) at this curvature [1/m] where the
-    # path's bearing is more than backoff_turn_from [rad] to a side; 0: straight back
-    backoff_curvature: float = 0.5
-    backoff_turn_from: float = 0.5
     # route (navigation layer above the behaviours, python/undergrowth/control/planner.py)
     # [s] between routes over the map's critical cells; 0: no route, the behaviours follow
     # the trail alone (the paper's reactive layer; docs/control.md measures both)
