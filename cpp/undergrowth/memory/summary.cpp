@@ -50,14 +50,19 @@ float RateGround(const GroundInfo& g, const Config& c) {
 
 }  // namespace
 
+namespace {
+// [m] world z a part's heights are read over: the field's ground if known, else the scan's.
+float GroundOf(const Field& f, const ObjectPart& part) {
+    return std::isfinite(f.ground.elevation) ? f.ground.elevation : part.z_ground;
+}
+}  // namespace
+
 float GridMap::Bottom(const Field& f, const ObjectPart& part) const {
-    const float ground = std::isfinite(f.ground.elevation) ? f.ground.elevation : part.z_ground;
-    return part.z_bottom - ground;
+    return part.z_bottom - GroundOf(f, part);
 }
 
 float GridMap::Top(const Field& f, const ObjectPart& part) const {
-    const float ground = std::isfinite(f.ground.elevation) ? f.ground.elevation : part.z_ground;
-    return part.z_top - ground;
+    return part.z_top - GroundOf(f, part);
 }
 
 bool GridMap::RestsOnContact(const Field& f, const ObjectPart& overhang) const {

@@ -183,20 +183,11 @@ class Router:
 
 
 def _near_cells(grid: Any, way: np.ndarray) -> np.ndarray:
-    """1.0 on the grid's cells a polyline of neighbouring cell centres (a route) runs through
-    and on their 8 neighbours, else 0.0."""
-    ny, nx = grid.critical.shape
-    w = np.asarray(way, dtype=float).reshape(-1, 2)
-    c = np.floor((w[:, 0] - grid.x0) / grid.resolution).astype(np.int64)
-    r = np.floor((w[:, 1] - grid.y0) / grid.resolution).astype(np.int64)
-    on = np.zeros((ny + 2, nx + 2), bool)
-    ok = (r >= 0) & (r < ny) & (c >= 0) & (c < nx)
-    on[r[ok] + 1, c[ok] + 1] = True
-    near = np.zeros((ny, nx), bool)
-    for dr in (-1, 0, 1):
-        for dc in (-1, 0, 1):
-            near |= on[1 + dr : 1 + dr + ny, 1 + dc : 1 + dc + nx]
-    return near.astype(float)
+    """1.0 on the grid's cells a route (world points) runs through and on their 8 neighbours,
+    else 0.0."""
+    from undergrowth.control.planner import distance_cells
+
+    return (distance_cells(grid.mask(way), 2) < 1.5).astype(float)
 
 
 class _Collisions:

@@ -55,18 +55,9 @@ class Grid:
         critical too."""
         n = int(math.ceil(2.0 * half_size / resolution))
         x0, y0 = center[0] - 0.5 * n * resolution, center[1] - 0.5 * n * resolution
-
-        def raster(pts: np.ndarray) -> np.ndarray:
-            grid = np.zeros((n, n), bool)
-            pts = np.asarray(pts, dtype=float).reshape(-1, 2)
-            c = np.floor((pts[:, 0] - x0) / resolution).astype(np.int64)
-            r = np.floor((pts[:, 1] - y0) / resolution).astype(np.int64)
-            ok = (r >= 0) & (r < n) & (c >= 0) & (c < n)
-            grid[r[ok], c[ok]] = True
-            return grid
-
-        tactile = None if tactile_xy is None else raster(tactile_xy)
-        critical = raster(xy)
+        empty = cls(np.zeros((n, n), bool), float(x0), float(y0), float(resolution))
+        tactile = None if tactile_xy is None else empty.mask(tactile_xy)
+        critical = empty.mask(xy)
         if fence is not None:
             cx = x0 + (np.arange(n) + 0.5) * resolution
             cy = y0 + (np.arange(n) + 0.5) * resolution
@@ -74,6 +65,17 @@ class Grid:
             out_y = (cy < fence[2]) | (cy > fence[3])
             critical |= out_y[:, None] | out_x[None, :]
         return cls(critical, float(x0), float(y0), float(resolution), tactile)
+
+    def mask(self, xy: np.ndarray) -> np.ndarray:
+        """True on the cells that hold any of the world points xy (K, 2), the grid's shape."""
+        ny, nx = self.critical.shape
+        out = np.zeros((ny, nx), bool)
+        pts = np.asarray(xy, dtype=float).reshape(-1, 2)
+        c = np.floor((pts[:, 0] - self.x0) / self.resolution).astype(np.int64)
+        r = np.floor((pts[:, 1] - self.y0) / self.resolution).astype(np.int64)
+        ok = (r >= 0) & (r < ny) & (c >= 0) & (c < nx)
+        out[r[ok], c[ok]] = True
+        return out
 
     def cell(self, x: float, y: float) -> tuple[int, int]:
         """(row, column) of a world position, clipped into the grid."""
