@@ -339,6 +339,7 @@ class TactileCreep(Behaviour):
         super().__init__(vehicle, params)
         self.probed = 0.0  # [m] crept with a tactile obstacle in the bumper's reach, no rigid
         self._last_t: float | None = None
+        self._memo: tuple[Perception, float] | None = None
 
     @property
     def probe_after(self) -> float:
@@ -357,10 +358,16 @@ class TactileCreep(Behaviour):
             self.probed += p.speed * dt
 
     def _distance(self, p: Perception) -> float:
+        """[m] to the nearest tactile obstacle along the motion; once per perception (observe,
+        stimulation and output all ask)."""
+        if self._memo is not None and self._memo[0] is p:
+            return self._memo[1]
         pts = p.points(False, self.vehicle)
         pts = pts[(pts[:, 2] >= 0.5) & (pts[:, 2] < 1.0)] if len(pts) else pts
         hw = 0.5 * self.vehicle.width
-        return path_clearance(pts, p.curvature, p.crab, hw, self.vehicle.front_x)
+        d = path_clearance(pts, p.curvature, p.crab, hw, self.vehicle.front_x)
+        self._memo = (p, d)
+        return d
 
     def stimulation(self, p: Perception) -> float:
         return 1.0 if self._distance(p) <= self.p.creep_distance else 0.0
