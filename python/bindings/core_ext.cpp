@@ -330,6 +330,8 @@ nb::object MapQuery(const ug::memory::GridMap& m, double x, double y) {
         pd["top"] = m.Top(f, p);
         pd["object"] = m.Root(p.object);
         pd["hits"] = p.hits;
+        pd["critical_hits"] = p.critical;  // of hits, returns judged critical by their scans
+        pd["marked"] = p.marked;           // found by the bumper (mark_critical)
         pd["stamp"] = p.stamp;
         parts.append(pd);
     }

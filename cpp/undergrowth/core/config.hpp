@@ -286,6 +286,7 @@ struct MapParams {
     int trace_every = 4;           ///< every k-th beam (and its return) enters the voxels.
     double scan_weight = 20.0;     ///< [beams] weight of the scan's verdict against voxels.
     double permeable_share = 0.3;  ///< voxel pass share at which a structure is fully flexible.
+    double critical_share = 0.1;   ///< share of critical returns a ground-contact part needs.
 
     int FieldsPerSide() const { return static_cast<int>(std::lround(size / field_size)); }
     double ElementSize() const { return field_size * element_fields; }  ///< [m]
@@ -330,6 +331,14 @@ struct MapParams {
                                      "share of beams passing an object's voxels at which it counts "
                                      "as fully flexible (grass lets about a third through)",
                                      0.0, 1.0, true));
+        f(p.critical_share,
+          Between("critical_share", "",
+                  "share of a ground-contact part's returns, over all scans, that the scans judged "
+                  "INSURMOUNTABLE, below which the part reads as a structure to test "
+                  "(TACTILE or VEGETATION): a bush that one scan in twenty chains to the canopy "
+                  "above it is a bush; a trunk's field is mostly trunk returns. 0: any critical "
+                  "return makes the part critical (the union of all evidence)",
+                  0.0, 1.0));
     }
 };
 

@@ -252,6 +252,7 @@ int GridMap::MarkCritical(double x, double y, double radius, double stamp) {
             part.type = Obstacle::kInsurmountable;
             part.stamp = static_cast<float>(stamp);
             part.hits = std::max<std::uint16_t>(part.hits, 1);
+            part.marked = true;
             ++marked;
         }
     }

@@ -58,8 +58,11 @@ struct ObjectPart {
     float stamp = 0.0F;        ///< [s] last observation
     std::int32_t object = -1;  ///< object id; -1: the slot is empty
     std::uint32_t frame = 0;   ///< frame counter of the last observation
-    std::uint16_t hits = 0;    ///< returns seen in it, all scans (saturating)
+    std::uint16_t hits = 0;    ///< returns seen in it, all scans (halved with `critical`)
+    /// of those, the returns the scans judged critical (see GridMap::EffectiveType)
+    std::uint16_t critical = 0;
     Obstacle type = Obstacle::kNone;
+    bool marked = false;  ///< a critical obstacle the bumper found (GridMap::MarkCritical)
 
     bool Empty() const { return object < 0; }
 };
@@ -97,6 +100,7 @@ struct FrameCell {
         float hi = -std::numeric_limits<float>::infinity();
         float ground = 0.0F;  ///< [m] world z of the scan's surface under the lowest return
         int count = 0;
+        int critical = 0;  ///< of count, returns of a critical type
         Obstacle type = Obstacle::kNone;
         std::int32_t cluster = -1;
     };

@@ -93,6 +93,7 @@ void GridMap::Accumulate(const MapFrame& f) {
         }
         part.hi = std::max(part.hi, p[2]);
         ++part.count;
+        part.critical += IsCritical(obstacle) ? 1 : 0;
         if (Severity(obstacle) > Severity(part.type)) part.type = obstacle;
         if (part.cluster < 0) part.cluster = f.cluster[i];
     }
@@ -139,6 +140,7 @@ void GridMap::UpdateParts(Index idx, std::size_t s, const Cell& cell, double sta
             part.z_ground = seen.ground;
             part.type = seen.type;
             part.hits = 0;
+            part.critical = 0;
         } else {
             Join(part.object, object);
             if (seen.lo < part.z_bottom) {
@@ -148,7 +150,12 @@ void GridMap::UpdateParts(Index idx, std::size_t s, const Cell& cell, double sta
             part.z_top = std::max(part.z_top, seen.hi);
             if (Severity(seen.type) > Severity(part.type)) part.type = seen.type;
         }
+        if (part.hits + seen.count > 65535) {  // halve both: the share is what counts
+            part.hits = static_cast<std::uint16_t>(part.hits / 2);
+            part.critical = static_cast<std::uint16_t>(part.critical / 2);
+        }
         part.hits = Saturate(part.hits + seen.count);
+        part.critical = Saturate(part.critical + seen.critical);
         part.stamp = static_cast<float>(stamp);
         part.frame = frame_;
         GroupWithNeighbours(idx, k);

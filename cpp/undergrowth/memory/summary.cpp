@@ -7,12 +7,21 @@
 //     vegetation = (w s + n min(1, p / map.permeable_share)) / (w + n).
 // A part is flexible when vegetation >= 0.5: vegetation parts that beams never pass turn
 // TACTILE, TACTILE parts that beams keep passing turn VEGETATION. Critical types never change:
-// the paper keeps overhangs and insurmountable structure critical even if flexible.
+// the paper keeps overhangs and insurmountable structure critical even if flexible (but see the
+// critical share below).
 //
 // An OVERHANGING or INSURMOUNTABLE part whose bottom lies above the robot (config SkyMin: its
 // height and the scan's sky margin) over the field's ground as known when the map is read is
 // HARMLESS_OVERHANG: parts keep world elevations (see map_update.cpp), so a canopy a scan put
 // low over a wrong surface rises to its height once the field's ground is seen.
+//
+// A ground-contact (solid) part of type INSURMOUNTABLE, of whose returns, over all scans, fewer
+// than map.critical_share were judged critical by their scans, reads as TACTILE (and then
+// flexible or solid by the rule above). A part's type is the most severe seen, and one scan in
+// twenty that chains a bush to the canopy above it (the tree rule) would otherwise make it
+// critical for good. A trunk's field holds mostly trunk returns. STEP parts are exempt: a
+// ledge's face gives few returns against the grass on it. Obstacles the bumper found
+// (MarkCritical) stay critical.
 //
 // An OVERHANGING part whose bottom lies no more than one voxel above the top of the field's
 // ground-contact structure (its vegetation or TACTILE part) overhangs nothing: it is the upper
@@ -102,6 +111,14 @@ Obstacle GridMap::EffectiveType(Index idx, int slot, float* vegetation, float* p
     float v = std::nanf("");
     float p = std::nanf("");
     Obstacle type = part.Empty() ? Obstacle::kNone : part.type;
+    // A ground-contact part that few of its returns called critical is the structure the rest
+    // of them saw (a bush one scan chained to the canopy above it), to be tested, not avoided.
+    if (slot == static_cast<int>(Slot::kSolid) && !part.marked &&
+        type == Obstacle::kInsurmountable &&
+        static_cast<double>(part.critical) <
+            config_.map.critical_share * static_cast<double>(part.hits)) {
+        type = Obstacle::kTactile;
+    }
     if (type == Obstacle::kOverhanging && RestsOnContact(fields_[s], part)) type = Obstacle::kNone;
     // Structure that starts above the robot over the ground as now known (a canopy's underside
     // that a scan saw over a surface too high) is overhead: harmless.

@@ -285,6 +285,56 @@ TEST(GridMapGrouping, PartsReadOverTheGroundAsNowKnown) {
     EXPECT_NEAR(SummaryAt(m, 3.1, 2.1).top, 2.5F, 1e-5);
 }
 
+TEST(GridMapGrouping, AFewCriticalReturnsDoNotMakeAPartCritical) {
+    auto drive = [](double share) {
+        Config c;
+        c.map.critical_share = share;
+        GridMap m{c};
+        m.Recentre(0.5, 0.5);
+        // Twenty scans of a bush at (2.1, 2.1) and of a trunk standing in grass at (3.1, 2.1):
+        // one scan chains the bush to the canopy above it (INSURMOUNTABLE); the trunk's field
+        // holds its returns and as many of the grass around it (TACTILE).
+        for (int k = 0; k < 20; ++k) {
+            FrameBuilder f;
+            f.stamp = k;
+            f.Ground(2.1, 2.1).Ground(3.1, 2.1);
+            const Obstacle bush = k == 7 ? Obstacle::kInsurmountable : Obstacle::kTactile;
+            f.Object(2.1, 2.1, 0.6, bush, 0).Object(2.12, 2.1, 0.9, bush, 0);
+            f.Object(2.14, 2.1, 1.2, Obstacle::kTactile, 0);
+            f.Object(3.1, 2.1, 0.5, Obstacle::kInsurmountable, 1)
+                .Object(3.1, 2.1, 1.5, Obstacle::kInsurmountable, 1);
+            f.Object(3.12, 2.1, 0.3, Obstacle::kTactile, 2)
+                .Object(3.14, 2.1, 0.4, Obstacle::kTactile, 2);
+            m.Insert(f.Frame());
+        }
+        return m;
+    };
+    const GridMap m = drive(Config().map.critical_share);
+    EXPECT_EQ(PartAt(m, 2.1, 2.1, Slot::kSolid).type, Obstacle::kInsurmountable);  // as stored
+    EXPECT_EQ(PartAt(m, 2.1, 2.1, Slot::kSolid).critical, 2);
+    EXPECT_EQ(PartAt(m, 2.1, 2.1, Slot::kSolid).hits, 60);
+    EXPECT_FALSE(IsCritical(SummaryAt(m, 2.1, 2.1).type));  // 2 of 60: a bush, to be tested
+    EXPECT_EQ(SummaryAt(m, 2.1, 2.1).type, Obstacle::kTactile);
+    EXPECT_EQ(SummaryAt(m, 3.1, 2.1).type, Obstacle::kInsurmountable);  // 40 of 80
+    // critical_share 0: the union of all evidence, as the paper's map keeps it.
+    EXPECT_EQ(SummaryAt(drive(0.0), 2.1, 2.1).type, Obstacle::kInsurmountable);
+}
+
+TEST(GridMapGrouping, WhatTheBumperFoundStaysCriticalWhateverTheScansSay) {
+    GridMap m{Config()};
+    m.Recentre(0.5, 0.5);
+    ASSERT_GT(m.MarkCritical(2.1, 2.1, 0.1), 0);
+    for (int k = 0; k < 10; ++k) {  // the grass over the hidden rock, seen again and again
+        FrameBuilder f;
+        f.stamp = k;
+        f.Ground(2.1, 2.1).Object(2.1, 2.1, 0.4, Obstacle::kTactile, 0);
+        f.Object(2.12, 2.1, 0.5, Obstacle::kTactile, 0);
+        m.Insert(f.Frame());
+    }
+    EXPECT_GE(PartAt(m, 2.1, 2.1, Slot::kSolid).hits, 20);
+    EXPECT_EQ(SummaryAt(m, 2.1, 2.1).type, Obstacle::kInsurmountable);
+}
+
 Config EveryBeam() {
     Config c;
     c.map.trace_every = 1;
