@@ -47,16 +47,6 @@ GridMap::GridMap(const Config& config) : config_(config) {
     }
 }
 
-bool GridMap::IndexOf(double x, double y, Index* idx) const {
-    if (!placed_) return false;
-    const double c = std::floor((x - ox_) / res_);
-    const double r = std::floor((y - oy_) / res_);
-    if (!(c >= 0.0 && c < n_ && r >= 0.0 && r < n_)) return false;
-    idx->row = static_cast<int>(r);
-    idx->col = static_cast<int>(c);
-    return true;
-}
-
 Vec3 GridMap::CentreOf(Index idx) const {
     return {ox_ + (idx.col + 0.5) * res_, oy_ + (idx.row + 0.5) * res_, 0.0};
 }

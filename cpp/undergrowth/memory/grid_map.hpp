@@ -137,7 +137,16 @@ public:
     Vec3 Origin() const { return {ox_, oy_, 0.0}; }  ///< [m] world (x, y) of cell [0, 0]'s corner
     bool Placed() const { return placed_; }
     /// The field holding world (x, y); false (idx untouched) outside the map.
-    bool IndexOf(double x, double y, Index* idx) const;
+    bool IndexOf(double x, double y, Index* idx) const {
+        if (!placed_) return false;
+        const double c = (x - ox_) / res_;
+        const double r = (y - oy_) / res_;
+        // Range-checked before the casts (NaN fails too): for values >= 0 truncation floors.
+        if (!(c >= 0.0 && c < n_ && r >= 0.0 && r < n_)) return false;
+        idx->row = static_cast<int>(r);
+        idx->col = static_cast<int>(c);
+        return true;
+    }
     /// [m] world (x, y) of the centre of a field.
     Vec3 CentreOf(Index idx) const;
     const Field& At(Index idx) const { return fields_[Storage(idx)]; }
@@ -184,9 +193,11 @@ public:
 private:
     using Cell = FrameCell;
 
-    std::size_t Storage(Index idx) const {
-        const int r = (idx.row + row0_) % n_;
-        const int c = (idx.col + col0_) % n_;
+    std::size_t Storage(Index idx) const {  // idx inside the map: 0 <= row, col < n_
+        int r = idx.row + row0_;
+        int c = idx.col + col0_;
+        r -= r >= n_ ? n_ : 0;
+        c -= c >= n_ ? n_ : 0;
         return static_cast<std::size_t>(r) * n_ + static_cast<std::size_t>(c);
     }
     /// World element of a field, packed: objects merge only inside one element (VI-B).

@@ -15,24 +15,26 @@
 
 namespace undergrowth::memory {
 
-void GridMap::CountPassAt(std::size_t s, float z0, float z1) {
+// Inlined into TraceBeam, its only caller.
+[[gnu::always_inline]] inline void GridMap::CountPassAt(std::size_t s, float z0, float z1) {
     const float ground = ground_z_[s];  // the compact copy: no visit to the field itself
     if (!std::isfinite(ground)) return;
     const float band = static_cast<float>(config_.scan.ground_band);
     const float lo = std::max(std::min(z0, z1) - ground, band);
     const float hi = std::max(z0, z1) - ground;
     if (!(hi >= lo)) return;
-    // Clamped in double before the casts, so far-off heights cannot overflow an int.
+    // lo >= band > 0 and hi >= lo: both quotients are positive, so truncation is the floor;
+    // clamped in double before the casts, so far-off heights cannot overflow an int.
     const double top = vox_ - 1;
-    const int k0 = static_cast<int>(std::min(top + 1.0, std::max(0.0, std::floor(lo / vsize_))));
-    const int k1 = static_cast<int>(std::min(top, std::max(-1.0, std::floor(hi / vsize_))));
+    const int k0 = static_cast<int>(std::min(top + 1.0, lo / vsize_));
+    const int k1 = static_cast<int>(std::min(top, hi / vsize_));
+    std::uint16_t* p = passes_.data() + s * vox_;
     for (int k = k0; k <= k1; ++k) {
-        std::uint16_t& p = passes_[s * vox_ + k];
-        if (p == 65535) {
-            p /= 2;
+        if (p[k] == 65535) {
+            p[k] /= 2;
             hits_[s * vox_ + k] /= 2;
         }
-        ++p;
+        ++p[k];
     }
 }
 
@@ -66,22 +68,29 @@ void GridMap::TraceBeam(const Vec3& from, const Vec3& to) {
     const double step_v = dv != 0.0 ? 1.0 / std::abs(dv) : inf;
     double next_u = du != 0.0 ? ((du > 0 ? c + 1.0 : static_cast<double>(c)) - ua) / du : inf;
     double next_v = dv != 0.0 ? ((dv > 0 ? r + 1.0 : static_cast<double>(r)) - va) / dv : inf;
-    // Storage coordinates of (r, c), valid while the field is inside the map.
+    // Storage coordinates of (r, c), valid while the field is inside the map; they wrap
+    // around at one end only, the one the beam heads for.
     const long n = n_;
+    const auto un = static_cast<unsigned long>(n);
     auto wrap = [n](long k) { return ((k % n) + n) % n; };
     long store_r = wrap(r + row0_);
     long store_c = wrap(c + col0_);
+    const long wrap_c_at = sc > 0 ? n : -1;
+    const long wrap_c_to = sc > 0 ? 0 : n - 1;
+    const long wrap_r_at = sr > 0 ? n : -1;
+    const long wrap_r_to = sr > 0 ? 0 : n - 1;
     double t = 0.0;
     const long steps = std::labs(c1 - c) + std::labs(r1 - r) + 1;
     for (long step = 0; step < steps; ++step) {
         if (c == c1 && r == r1) return;  // the return's own field: a hit, not a pass
         const double t_out = std::min({next_u, next_v, 1.0});
-        if (c >= 0 && r >= 0 && c < n && r < n) {
-            const auto s = static_cast<std::size_t>(store_r * n + store_c);
+        // Inside the map (negative values wrap to huge unsigned ones)?
+        if (static_cast<unsigned long>(c) < un && static_cast<unsigned long>(r) < un) {
             const std::size_t element = element_of_row_[static_cast<std::size_t>(store_r)] +
                                         element_of_col_[static_cast<std::size_t>(store_c)];
             if (element_hits_[element]) {
-                CountPassAt(s, static_cast<float>(za + t * (zb - za)),
+                CountPassAt(static_cast<std::size_t>(store_r * n + store_c),
+                            static_cast<float>(za + t * (zb - za)),
                             static_cast<float>(za + t_out * (zb - za)));
             }
         }
@@ -90,14 +99,12 @@ void GridMap::TraceBeam(const Vec3& from, const Vec3& to) {
         if (next_u < next_v) {
             c += sc;
             store_c += sc;
-            if (store_c == n) store_c = 0;
-            if (store_c < 0) store_c = n - 1;
+            if (store_c == wrap_c_at) store_c = wrap_c_to;
             next_u += step_u;
         } else {
             r += sr;
             store_r += sr;
-            if (store_r == n) store_r = 0;
-            if (store_r < 0) store_r = n - 1;
+            if (store_r == wrap_r_at) store_r = wrap_r_to;
             next_v += step_v;
         }
     }
