@@ -112,6 +112,7 @@ struct FrameCell {
     int roughs = 0;
     std::array<Part, kSlots> parts;
     bool touched = false;
+    bool floating = false;  ///< its ground floats over the ground around it: not ground
 };
 
 /// What the behaviours see of a field: its worst part after the vegetation estimate.
@@ -213,6 +214,12 @@ private:
     void UpdateParts(Index idx, std::size_t s, const Cell& cell, double stamp);
     void GroupWithNeighbours(Index idx, int slot);
     void RefuteNegative(Index idx, std::size_t s, const Cell& cell);
+    // [m] world z of the lowest ground known within a metre of idx (the map's and this frame's,
+    // each raised by its slope over the distance), the field itself excluded; +inf if none.
+    float GroundFloorNear(Index idx) const;
+    // Drops this frame's ground of fields it puts higher than the robot over the ground
+    // known around them (see map_update.cpp), for fields seen above the sensor.
+    void DropFloatingGround(double sensor_z);
     std::int32_t NewObject(std::int64_t element);
     void Join(std::int32_t a, std::int32_t b);
     std::int32_t Find(std::int32_t a) const;

@@ -17,6 +17,14 @@
 // step below the highest ground known within a metre, allowing for that ground's slope
 // (RefuteNegative). Grass shadows and the far side of a crest seen from afar thus vanish once
 // the robot sees them; the floor of a real ditch lies deeper, and its returns are flagged.
+//
+// A scan's ground that floats: seen from afar, the surface search can climb onto the underside
+// of a canopy over tall grass, and the canopy's returns come out as GROUND 2-3 m over the real
+// ground. A field whose ground this scan puts above the sensor and more than the robot's
+// height over the lowest ground known within a metre (the map's and this scan's, each raised
+// by its own slope over the distance, as for RefuteNegative) does not take that ground, and
+// its parts are read over that lowest ground instead of the scan's surface
+// (DropFloatingGround). On a hill the neighbours' slopes carry their ground up with it.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -99,8 +107,60 @@ void GridMap::Accumulate(const MapFrame& f) {
     }
 }
 
+float GridMap::GroundFloorNear(Index idx) const {
+    const int reach = std::max(1, static_cast<int>(std::lround(1.0 / res_)));
+    float lowest = std::numeric_limits<float>::infinity();
+    for (int dr = -reach; dr <= reach; ++dr) {
+        for (int dc = -reach; dc <= reach; ++dc) {
+            const Index nb{idx.row + dr, idx.col + dc};
+            if ((dr == 0 && dc == 0) || nb.row < 0 || nb.col < 0 || nb.row >= n_ || nb.col >= n_) {
+                continue;
+            }
+            const float d = static_cast<float>(res_ * std::hypot(dr, dc));
+            const std::size_t s = Storage(nb);
+            const GroundInfo& g = fields_[s].ground;
+            if (std::isfinite(g.elevation)) {
+                const float rise = std::isfinite(g.slope) ? std::abs(std::tan(g.slope)) : 0.0F;
+                lowest = std::min(lowest, g.elevation + rise * d);
+            }
+            const Cell& cell = cells_[s];
+            if (cell.ground > 0 && !cell.floating) {
+                const float slope =
+                    cell.slopes > 0 ? static_cast<float>(cell.slope / cell.slopes) : 0.0F;
+                lowest = std::min(lowest, static_cast<float>(cell.z / cell.ground) +
+                                              std::abs(std::tan(slope)) * d);
+            }
+        }
+    }
+    return lowest;
+}
+
+void GridMap::DropFloatingGround(double sensor_z) {
+    const auto height = static_cast<float>(config_.vehicle.height);
+    for (std::size_t s : touched_) {
+        Cell& cell = cells_[s];
+        const float z = cell.ground > 0 ? static_cast<float>(cell.z / cell.ground)
+                                        : -std::numeric_limits<float>::infinity();
+        float surface = -std::numeric_limits<float>::infinity();  // under the parts
+        for (const Cell::Part& part : cell.parts) {
+            if (part.count > 0) surface = std::max(surface, part.ground);
+        }
+        if (!(std::max(z, surface) > sensor_z)) continue;  // the usual case: no search
+        const int sr = static_cast<int>(s / n_);
+        const int sc = static_cast<int>(s % n_);
+        const float floor = GroundFloorNear({(sr - row0_ + n_) % n_, (sc - col0_ + n_) % n_});
+        if (!std::isfinite(floor)) continue;
+        if (z > sensor_z && z > floor + height) cell.floating = true;
+        for (Cell::Part& part : cell.parts) {
+            if (part.count > 0 && part.ground > sensor_z && part.ground > floor + height) {
+                part.ground = floor;
+            }
+        }
+    }
+}
+
 void GridMap::UpdateGround(std::size_t s, const Cell& cell, double stamp) {
-    if (cell.ground == 0) return;
+    if (cell.ground == 0 || cell.floating) return;
     GroundInfo& g = fields_[s].ground;
     const auto z = static_cast<float>(cell.z / cell.ground);
     const float w = g.scans == 0 ? 1.0F : static_cast<float>(config_.map.ground_update);
@@ -165,7 +225,7 @@ void GridMap::UpdateParts(Index idx, std::size_t s, const Cell& cell, double sta
 void GridMap::RefuteNegative(Index idx, std::size_t s, const Cell& cell) {
     constexpr int kMinGround = 3;
     ObjectPart& part = fields_[s].parts[static_cast<int>(Slot::kNegative)];
-    if (part.Empty() || cell.ground < kMinGround ||
+    if (part.Empty() || cell.ground < kMinGround || cell.floating ||
         cell.parts[static_cast<int>(Slot::kNegative)].count > 0) {
         return;
     }
@@ -230,6 +290,7 @@ void GridMap::Insert(const MapFrame& frame) {
     ++frame_;
     cluster_objects_.clear();
     Accumulate(frame);
+    DropFloatingGround(frame.sensor.z);
     for (std::size_t s : touched_) {
         const Cell& cell = cells_[s];
         const int sr = static_cast<int>(s / n_);

@@ -320,6 +320,36 @@ TEST(GridMapGrouping, AFewCriticalReturnsDoNotMakeAPartCritical) {
     EXPECT_EQ(SummaryAt(drive(0.0), 2.1, 2.1).type, Obstacle::kInsurmountable);
 }
 
+TEST(GridMapGrouping, GroundFloatingOverTheGroundAroundItIsACanopyNotGround) {
+    // Level ground at 0 around (3.1, 2.1), seen first; then a scan from afar whose surface
+    // climbed onto a canopy's underside: GROUND at 2.5 m (above the sensor at 1.4 m) and the
+    // canopy's returns 0.1-0.5 m over it, INSURMOUNTABLE (one cluster with the trunk).
+    GridMap m{Config()};
+    m.Recentre(0.5, 0.5);
+    FrameBuilder ground;
+    for (double x = 2.5; x < 3.8; x += 0.2) {
+        for (double y = 1.5; y < 2.8; y += 0.2) {
+            if (std::abs(x - 3.1) > 0.05 || std::abs(y - 2.1) > 0.05) ground.Ground(x, y, 0.0);
+        }
+    }
+    m.Insert(ground.Frame());
+    FrameBuilder far;
+    far.Ground(3.1, 2.1, 2.5).Ground(3.12, 2.1, 2.5);
+    far.Object(3.1, 2.1, 0.1, Obstacle::kInsurmountable, 0, 2.5)
+        .Object(3.1, 2.1, 0.5, Obstacle::kInsurmountable, 0, 2.5);
+    // A bank rising to 2.3 m over (5.1, 2.1) and its neighbours: real ground above the sensor.
+    for (double x = 4.5; x < 5.8; x += 0.2) far.Ground(x, 2.1, 2.3);
+    m.Insert(far.Frame());
+    Index idx;
+    ASSERT_TRUE(m.IndexOf(3.1, 2.1, &idx));
+    EXPECT_FALSE(std::isfinite(m.At(idx).ground.elevation));  // not taken as ground
+    const ObjectPart& canopy = PartAt(m, 3.1, 2.1, Slot::kSolid);
+    EXPECT_NEAR(m.Bottom(m.At(idx), canopy), 2.6F, 1e-4);  // read over the ground around it
+    EXPECT_EQ(SummaryAt(m, 3.1, 2.1).type, Obstacle::kHarmlessOverhang);
+    ASSERT_TRUE(m.IndexOf(5.1, 2.1, &idx));
+    EXPECT_NEAR(m.At(idx).ground.elevation, 2.3F, 1e-5);  // the bank keeps its ground
+}
+
 TEST(GridMapGrouping, WhatTheBumperFoundStaysCriticalWhateverTheScansSay) {
     GridMap m{Config()};
     m.Recentre(0.5, 0.5);
