@@ -3,7 +3,10 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <string>
 #include <vector>
 
 namespace undergrowth::bench {
@@ -41,6 +44,27 @@ inline std::vector<double> Synthetic(double height, double dz, std::vector<std::
         }
     }
     return xyz;
+}
+
+/// A benchmark's frame from its command line `[SCAN.bin|- [SENSOR_HEIGHT [COUNT]]]`: the
+/// KITTI scan, or (without one, or "-") the synthetic frame with its columns.
+struct Frame {
+    std::vector<double> xyz;
+    std::vector<std::int32_t> column;  ///< the synthetic frame's columns; empty for KITTI
+    double height = 1.73;              ///< [m] sensor height
+    int count = 0;                     ///< the third argument, or the default
+};
+
+/// Reads the command line; z is shifted by the sensor height when `to_ground` (points over
+/// the ground) and left in the sensor frame otherwise. False (with a message) if unreadable.
+inline bool Read(int argc, char** argv, bool to_ground, int default_count, Frame* f) {
+    f->height = argc > 2 ? std::atof(argv[2]) : 1.73;
+    f->count = argc > 3 ? std::atoi(argv[3]) : default_count;
+    const double dz = to_ground ? f->height : 0.0;
+    const bool synthetic = argc < 2 || std::string(argv[1]) == "-";
+    f->xyz = synthetic ? Synthetic(f->height, dz, &f->column) : LoadKitti(argv[1], dz);
+    if (f->xyz.empty()) std::fprintf(stderr, "cannot read %s\n", argv[1]);
+    return !f->xyz.empty();
 }
 
 }  // namespace undergrowth::bench

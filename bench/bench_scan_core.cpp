@@ -3,9 +3,7 @@
 // synthetic) Without a file, a synthetic organised 64 x 2048 frame (131,072 returns) is used.
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
-#include <string>
 #include <vector>
 
 #include "bench_frames.hpp"
@@ -13,16 +11,12 @@
 
 int main(int argc, char** argv) {
     namespace ug = undergrowth;
-    const double height = argc > 2 ? std::atof(argv[2]) : 1.73;
-    const int repeat = argc > 3 ? std::atoi(argv[3]) : 50;
-    std::vector<std::int32_t> column;
-    const bool synthetic = argc < 2 || std::string(argv[1]) == "-";
-    std::vector<double> xyz = synthetic ? ug::bench::Synthetic(height, height, &column)
-                                        : ug::bench::LoadKitti(argv[1], height);
-    if (xyz.empty()) {
-        std::fprintf(stderr, "cannot read %s\n", argv[1]);
-        return 1;
-    }
+    ug::bench::Frame frame;
+    if (!ug::bench::Read(argc, argv, /*to_ground=*/true, 50, &frame)) return 1;
+    const double height = frame.height;
+    const int repeat = frame.count;
+    const std::vector<double>& xyz = frame.xyz;
+    const std::vector<std::int32_t>& column = frame.column;
     const std::size_t n = xyz.size() / 3;
     ug::Config config;
     config.mount.x = 0.0;

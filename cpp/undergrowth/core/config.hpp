@@ -332,13 +332,14 @@ struct MapParams {
                                      "as fully flexible (grass lets about a third through)",
                                      0.0, 1.0, true));
         f(p.critical_share,
-          Between("critical_share", "",
-                  "share of a ground-contact part's returns, over all scans, that the scans judged "
-                  "INSURMOUNTABLE, below which the part reads as a structure to test "
-                  "(TACTILE or VEGETATION): a bush that one scan in twenty chains to the canopy "
-                  "above it is a bush; a trunk's field is mostly trunk returns. 0: any critical "
-                  "return makes the part critical (the union of all evidence)",
-                  0.0, 1.0));
+          Between(
+              "critical_share", "",
+              "share of an INSURMOUNTABLE ground-contact part's returns, over all scans, that the "
+              "scans judged critical, below which the part reads as a structure to test "
+              "(TACTILE or VEGETATION): a bush that one scan in twenty chains to the canopy "
+              "above it is a bush; a trunk's field is mostly trunk returns. 0: any critical "
+              "return makes the part critical (the union of all evidence)",
+              0.0, 1.0));
     }
 };
 

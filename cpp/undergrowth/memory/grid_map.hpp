@@ -8,7 +8,9 @@
 // the origin by whole elements and clears only the rows or columns that wrap around.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <unordered_map>
@@ -200,6 +202,25 @@ private:
         r -= r >= n_ ? n_ : 0;
         c -= c >= n_ ? n_ : 0;
         return static_cast<std::size_t>(r) * n_ + static_cast<std::size_t>(c);
+    }
+    /// The field index of a storage index (the inverse of Storage).
+    Index IndexOfStorage(std::size_t s) const {
+        const int sr = static_cast<int>(s / static_cast<std::size_t>(n_));
+        const int sc = static_cast<int>(s % static_cast<std::size_t>(n_));
+        return {(sr - row0_ + n_) % n_, (sc - col0_ + n_) % n_};
+    }
+    /// Calls visit(storage, distance [m]) for every field within a metre of idx (idx itself
+    /// at distance 0), inside the map.
+    template <class Visit>
+    void ForFieldsWithinAMetre(Index idx, Visit visit) const {
+        const int reach = std::max(1, static_cast<int>(std::lround(1.0 / res_)));
+        for (int dr = -reach; dr <= reach; ++dr) {
+            for (int dc = -reach; dc <= reach; ++dc) {
+                const Index nb{idx.row + dr, idx.col + dc};
+                if (nb.row < 0 || nb.col < 0 || nb.row >= n_ || nb.col >= n_) continue;
+                visit(Storage(nb), static_cast<float>(res_ * std::hypot(dr, dc)));
+            }
+        }
     }
     /// World element of a field, packed: objects merge only inside one element (VI-B).
     std::int64_t ElementOf(Index idx) const;

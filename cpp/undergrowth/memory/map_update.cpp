@@ -108,30 +108,23 @@ void GridMap::Accumulate(const MapFrame& f) {
 }
 
 float GridMap::GroundFloorNear(Index idx) const {
-    const int reach = std::max(1, static_cast<int>(std::lround(1.0 / res_)));
+    const std::size_t self = Storage(idx);
     float lowest = std::numeric_limits<float>::infinity();
-    for (int dr = -reach; dr <= reach; ++dr) {
-        for (int dc = -reach; dc <= reach; ++dc) {
-            const Index nb{idx.row + dr, idx.col + dc};
-            if ((dr == 0 && dc == 0) || nb.row < 0 || nb.col < 0 || nb.row >= n_ || nb.col >= n_) {
-                continue;
-            }
-            const float d = static_cast<float>(res_ * std::hypot(dr, dc));
-            const std::size_t s = Storage(nb);
-            const GroundInfo& g = fields_[s].ground;
-            if (std::isfinite(g.elevation)) {
-                const float rise = std::isfinite(g.slope) ? std::abs(std::tan(g.slope)) : 0.0F;
-                lowest = std::min(lowest, g.elevation + rise * d);
-            }
-            const Cell& cell = cells_[s];
-            if (cell.ground > 0 && !cell.floating) {
-                const float slope =
-                    cell.slopes > 0 ? static_cast<float>(cell.slope / cell.slopes) : 0.0F;
-                lowest = std::min(lowest, static_cast<float>(cell.z / cell.ground) +
-                                              std::abs(std::tan(slope)) * d);
-            }
+    ForFieldsWithinAMetre(idx, [&](std::size_t s, float d) {
+        if (s == self) return;
+        const GroundInfo& g = fields_[s].ground;
+        if (std::isfinite(g.elevation)) {
+            const float rise = std::isfinite(g.slope) ? std::abs(std::tan(g.slope)) : 0.0F;
+            lowest = std::min(lowest, g.elevation + rise * d);
         }
-    }
+        const Cell& cell = cells_[s];
+        if (cell.ground > 0 && !cell.floating) {
+            const float slope =
+                cell.slopes > 0 ? static_cast<float>(cell.slope / cell.slopes) : 0.0F;
+            lowest = std::min(
+                lowest, static_cast<float>(cell.z / cell.ground) + std::abs(std::tan(slope)) * d);
+        }
+    });
     return lowest;
 }
 
@@ -146,9 +139,7 @@ void GridMap::DropFloatingGround(double sensor_z) {
             if (part.count > 0) surface = std::max(surface, part.ground);
         }
         if (!(std::max(z, surface) > sensor_z)) continue;  // the usual case: no search
-        const int sr = static_cast<int>(s / n_);
-        const int sc = static_cast<int>(s % n_);
-        const float floor = GroundFloorNear({(sr - row0_ + n_) % n_, (sc - col0_ + n_) % n_});
+        const float floor = GroundFloorNear(IndexOfStorage(s));
         if (!std::isfinite(floor)) continue;
         if (z > sensor_z && z > floor + height) cell.floating = true;
         for (Cell::Part& part : cell.parts) {
@@ -231,20 +222,14 @@ void GridMap::RefuteNegative(Index idx, std::size_t s, const Cell& cell) {
     }
     const float z = static_cast<float>(cell.z / cell.ground);
     const double max_step = config_.vehicle.max_step;
-    const int reach = std::max(1, static_cast<int>(std::lround(1.0 / res_)));
     float highest = -std::numeric_limits<float>::infinity();
-    for (int dr = -reach; dr <= reach; ++dr) {
-        for (int dc = -reach; dc <= reach; ++dc) {
-            const Index nb{idx.row + dr, idx.col + dc};
-            if (nb.row < 0 || nb.col < 0 || nb.row >= n_ || nb.col >= n_) continue;
-            const GroundInfo& g = At(nb).ground;
-            if (!std::isfinite(g.elevation)) continue;
-            // Where the ground slopes, a neighbour uphill lies higher by its slope.
-            const float fall = std::isfinite(g.slope) ? std::abs(std::tan(g.slope)) : 0.0F;
-            const float d = static_cast<float>(res_ * std::hypot(dr, dc));
-            highest = std::max(highest, g.elevation - fall * d);
-        }
-    }
+    ForFieldsWithinAMetre(idx, [&](std::size_t nb, float d) {
+        const GroundInfo& g = fields_[nb].ground;
+        if (!std::isfinite(g.elevation)) return;
+        // Where the ground slopes, a neighbour uphill lies higher by its slope.
+        const float fall = std::isfinite(g.slope) ? std::abs(std::tan(g.slope)) : 0.0F;
+        highest = std::max(highest, g.elevation - fall * d);
+    });
     if (std::isfinite(highest) && z < highest - 0.5F * static_cast<float>(max_step)) {
         return;  // a floor below what the wheels step down to: the hole is real
     }
@@ -293,16 +278,12 @@ void GridMap::Insert(const MapFrame& frame) {
     DropFloatingGround(frame.sensor.z);
     for (std::size_t s : touched_) {
         const Cell& cell = cells_[s];
-        const int sr = static_cast<int>(s / n_);
-        const int sc = static_cast<int>(s % n_);
-        const Index idx{(sr - row0_ + n_) % n_, (sc - col0_ + n_) % n_};
+        const Index idx = IndexOfStorage(s);
         UpdateGround(s, cell, frame.stamp);
         UpdateParts(idx, s, cell, frame.stamp);
     }
     for (std::size_t s : touched_) {  // after every field's ground of this scan is in
-        const int sr = static_cast<int>(s / n_);
-        const int sc = static_cast<int>(s % n_);
-        RefuteNegative({(sr - row0_ + n_) % n_, (sc - col0_ + n_) % n_}, s, cells_[s]);
+        RefuteNegative(IndexOfStorage(s), s, cells_[s]);
     }
     for (std::size_t s : touched_) cells_[s] = Cell{};
     touched_.clear();

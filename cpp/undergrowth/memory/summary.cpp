@@ -57,13 +57,11 @@ float RateGround(const GroundInfo& g, const Config& c) {
     return 0.49F * std::min(1.0F, std::max(rough, slope));
 }
 
-}  // namespace
-
-namespace {
 // [m] world z a part's heights are read over: the field's ground if known, else the scan's.
 float GroundOf(const Field& f, const ObjectPart& part) {
     return std::isfinite(f.ground.elevation) ? f.ground.elevation : part.z_ground;
 }
+
 }  // namespace
 
 float GridMap::Bottom(const Field& f, const ObjectPart& part) const {
