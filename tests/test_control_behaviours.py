@@ -189,6 +189,33 @@ def test_creep_pushes_on_once_the_bumper_crept_through_the_field_and_felt_nothin
     assert fresh.probed == 0.0
 
 
+def test_a_passed_bumper_test_holds_through_the_patch_and_ends_where_it_ends():
+    from undergrowth.sim.contact import BumperReading
+
+    creep = TactileCreep(V)
+    at_bumper = V.front_x + creep.p.bumper_travel
+    free = BumperReading(0.0, False, (at_bumper, 0.0), "", False)
+    t = 0.0
+    while creep.probed < creep.probe_after:  # the first field, crept through: nothing rigid
+        creep.observe(perceive((at_bumper, 0.0, 2, 0.75), bumper=free, speed=V.creep_speed, t=t))
+        t += 0.1
+    # the next tactile field of the patch lies beyond the bumper's reach, within creep_distance
+    nxt = (V.front_x + 0.5 * (creep.p.bumper_travel + creep.p.creep_distance), 0.0, 2, 0.75)
+    for _ in range(5):
+        creep.observe(perceive(nxt, bumper=free, speed=creep.p.probe_speed, t=t))
+        t += 0.1
+    assert creep.probed >= creep.probe_after
+    assert creep.evaluate(perceive(nxt, bumper=free)).u.speed == creep.p.probe_speed
+    # out of the patch (nothing tactile within creep_distance): the next patch is tested anew
+    creep.observe(perceive((3.0, 0.0, 2, 0.75), bumper=free, speed=1.0, t=t))
+    assert creep.probed == 0.0
+    # a rigid contact inside a patch ends the passed test at once
+    creep.probed = creep.probe_after
+    hard = BumperReading(0.06, True, (at_bumper, 0.0), "rock", False)
+    creep.observe(perceive(nxt, bumper=hard, speed=0.0, t=t + 0.1))
+    assert creep.probed == 0.0
+
+
 def test_back_off_on_a_rigid_contact_inhibits_the_rest_and_asks_for_a_mark():
     net = Network(V)
     d = net.step(perceive(bumper=_Bumper(True), speed=0.05, t=0.0))

@@ -329,7 +329,8 @@ class TactileCreep(Behaviour):
     yielding vegetation (deflected, not rigid), or once it has crept through the whole field
     of the obstacle in its reach (its travel and the field, probe_after [m]) and felt nothing
     rigid: there was nothing solid where the map put it (grass too soft to deflect the spring,
-    or no obstacle at all). A rigid contact, or no tactile obstacle in reach, starts over."""
+    or no obstacle at all); a passed test holds through the patch (see ``observe``). A rigid
+    contact, reversing, or leaving the patch starts over."""
 
     name = "tactile_creep"
     limits_speed = True
@@ -347,14 +348,21 @@ class TactileCreep(Behaviour):
 
     def observe(self, p: Perception) -> None:
         """Counts the distance crept with a tactile obstacle in the bumper's reach (once per
-        cycle, before ``evaluate``)."""
+        cycle, before ``evaluate``). A passed test holds while the robot stays in the patch
+        (a tactile obstacle within creep_distance): the bumper has shown that where the map
+        puts solid structure the robot meets none, and the rest of the patch is met at
+        probe_speed, where a rigid contact still stops the robot (its spring travel is longer
+        than the stop from probe_speed). Leaving the patch, reversing or a rigid contact
+        starts over."""
         dt = 0.0 if self._last_t is None else max(p.t - self._last_t, 0.0)
         self._last_t = p.t
         reach = self.p.bumper_travel + self.FIELD_HALF
         rigid = p.bumper is not None and p.bumper.rigid
-        if rigid or self._distance(p) > reach or p.speed < 0.0:
+        d = self._distance(p)
+        passed = self.probed >= self.probe_after and d <= self.p.creep_distance
+        if rigid or p.speed < 0.0 or (d > reach and not passed):
             self.probed = 0.0
-        else:
+        elif d <= reach:
             self.probed += p.speed * dt
 
     def _distance(self, p: Perception) -> float:
