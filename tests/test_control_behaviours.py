@@ -17,6 +17,7 @@ from undergrowth.control.behaviours import (
     State,
     StopCritical,
     TactileCreep,
+    fence_points,
     maximum_fusion,
     min_speed_fusion,
     obstacle_points,
@@ -309,3 +310,38 @@ def test_a_crab_towards_an_obstacle_beside_the_body_is_blocked():
     assert np.all(without > 0.0)  # the plain corridor ahead does not see it
     free = crab_clearance(beside_right, crabs, hw, V.front_x, evade.body)
     assert free[1] == 0.0 and free[0] > 0.0
+
+
+def test_fence_points_lie_on_the_inset_border_within_reach_in_the_vehicle_frame():
+    fence = (-10.0, 50.0, -20.0, 20.0)
+    # heading north 0.8 m above the inset southern border: the wall lies behind, across
+    f = fence_points(fence, 29.5, -19.0, 0.5 * math.pi, reach=8.0, step=0.2, inset=0.2)
+    assert len(f) == 81
+    np.testing.assert_allclose(f[:, 0], -0.8, atol=1e-9)
+    assert f[:, 1].min() == pytest.approx(-8.0, abs=0.2) and f[:, 1].max() == pytest.approx(
+        8.0, abs=0.2
+    )
+    # a corner: two walls, every point within reach
+    c = fence_points(fence, 48.0, 18.0, 0.0, reach=5.0)
+    assert np.all(np.hypot(c[:, 0], c[:, 1]) <= 5.0 + 1e-9)
+    assert np.any(np.abs(c[:, 0] - 1.8) < 1e-9) and np.any(np.abs(c[:, 1] - 1.8) < 1e-9)
+    assert len(fence_points(fence, 20.0, 0.0, 0.0)) == 0  # far from every wall: none
+    with pytest.raises(ValueError, match="inset"):
+        fence_points((0.0, 0.3, 0.0, 5.0), 0.1, 1.0, 0.0)
+
+
+def test_the_fence_is_a_critical_wall_the_behaviours_stop_and_back_off_before():
+    front = fence_points((-10.0, 50.0, -20.0, 20.0), 0.0, 19.0, 0.5 * math.pi)  # heading at it
+    p = perceive(fence=front, speed=0.5)
+    assert len(p.points(True, V)) == len(front) and np.all(p.points(True, V)[:, 2] == 1.0)
+    assert StopCritical(V).evaluate(p).a == 1.0  # the wall 0.4 m ahead of the bumper
+    assert StopCritical(V).evaluate(perceive(speed=0.5)).a == 0.0  # without it: nothing
+    # backing off towards the wall behind: the rear check ends the back-off at once
+    behind = fence_points(
+        (-10.0, 50.0, -20.0, 20.0), 0.0, -17.6, 0.5 * math.pi
+    )  # rear 0.2 m off it
+    back = BackOff(V)
+    back.remaining = 2.5
+    assert back.evaluate(perceive(fence=behind)).a == 0.0 and back.remaining == 0.0
+    back.remaining = 2.5
+    assert back.evaluate(perceive()).a == 1.0

@@ -43,6 +43,7 @@ __all__ = [
     "State",
     "StopCritical",
     "TactileCreep",
+    "fence_points",
     "maximum_fusion",
     "min_speed_fusion",
     "obstacle_points",
@@ -67,7 +68,9 @@ class Perception:
     ``rigid``, ``point``); path_bearing [rad] and path_distance [m]: the look-ahead point of
     the path in the vehicle frame; goal_distance [m]; speed [m/s], curvature [1/m] and crab
     angle [rad] the vehicle drives now; t [s]; routed: the path is a route the navigation
-    layer planned round the critical cells of the map (marks included), not the bare trail."""
+    layer planned round the critical cells of the map (marks included), not the bare trail;
+    fence: vehicle-frame (x, y) [m] points (K, 2) of the operating area's border near the
+    robot (a geofence, ``fence_points``), read as critical obstacles, or None."""
 
     sensors: dict[str, Any]
     bumper: Any = None
@@ -79,14 +82,55 @@ class Perception:
     t: float = 0.0
     crab: float = 0.0
     routed: bool = False
+    fence: np.ndarray | None = None
     _points: dict[bool, np.ndarray] = field(default_factory=dict, repr=False)
 
     def points(self, critical: bool, vehicle: Any) -> np.ndarray:
         """(K, 3) x, y [m] (vehicle frame) and rating of the obstacles the sector maps hold
-        (critical maps only, or all maps)."""
+        (critical maps only, or all maps), and the fence's points (rating 1)."""
         if critical not in self._points:
-            self._points[critical] = obstacle_points(self.sensors, critical, vehicle)
+            pts = obstacle_points(self.sensors, critical, vehicle)
+            if self.fence is not None and len(self.fence):
+                f = np.asarray(self.fence, dtype=float).reshape(-1, 2)
+                pts = np.concatenate([pts, np.column_stack([f, np.ones(len(f))])])
+            self._points[critical] = pts
         return self._points[critical]
+
+
+def fence_points(
+    fence: tuple[float, float, float, float], x: float, y: float, yaw: float,
+    reach: float = 8.0, step: float = 0.2, inset: float = 0.2,
+) -> np.ndarray:  # fmt: skip
+    """The geofence as a virtual sensor: vehicle-frame (x, y) [m] points (K, 2), every step
+    [m] along the border of the operating area fence = (x0, x1, y0, y1) [m] (world frame)
+    moved inset [m] inwards, within reach [m] of the robot at (x, y, yaw). The behaviours
+    read them as critical obstacles: the route keeps inside the area, and so must an
+    evasion or a back-off (the simulator's terrain ends there)."""
+    x0, x1, y0, y1 = fence[0] + inset, fence[1] - inset, fence[2] + inset, fence[3] - inset
+    if x1 <= x0 or y1 <= y0:
+        raise ValueError(f"fence {fence}: no area left inside an inset of {inset} m")
+    parts = []
+    for fixed, lo, hi, vertical in ((x0, y0, y1, True), (x1, y0, y1, True),
+                                    (y0, x0, x1, False), (y1, x0, x1, False)):  # fmt: skip
+        d = abs((x if vertical else y) - fixed)
+        if d > reach:
+            continue
+        half = math.sqrt(reach * reach - d * d)
+        centre = y if vertical else x
+        a, b = max(lo, centre - half), min(hi, centre + half)
+        if b < a:
+            continue
+        t = np.arange(a, b + 0.5 * step, step)
+        parts.append(
+            np.column_stack(
+                [np.full(len(t), fixed), t] if vertical else [t, np.full(len(t), fixed)]
+            )
+        )
+    if not parts:
+        return np.zeros((0, 2))
+    w = np.concatenate(parts) - (x, y)
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.column_stack([c * w[:, 0] + s * w[:, 1], -s * w[:, 0] + c * w[:, 1]])
 
 
 @dataclass(frozen=True)

@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from undergrowth.config import Config
-from undergrowth.control.behaviours import Perception
+from undergrowth.control.behaviours import Perception, fence_points
 from undergrowth.control.network import Network
 from undergrowth.control.perception import make_perception
 from undergrowth.control.vehicle import ControlParams, Vehicle, VehicleState, control_config
@@ -282,8 +282,11 @@ def drive(
         if router is not None:
             bearing, dist = router.read(perception, st, t)
         routed = router is not None and router.route is not None
+        border = (
+            None if fence is None or not p.geofence else fence_points(fence, st.x, st.y, st.yaw)
+        )
         per = Perception(perception.sensors, reading, bearing, dist, to_goal, st.u,
-                         vehicle.curvature(), t, vehicle.crab(), routed)  # fmt: skip
+                         vehicle.curvature(), t, vehicle.crab(), routed, border)  # fmt: skip
         decision = network.step(per)
         ts.append(t), xy.append((st.x, st.y)), yaws.append(st.yaw), speeds.append(st.u)
         res.mode.append(decision.mode)

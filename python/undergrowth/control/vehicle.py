@@ -83,6 +83,10 @@ class ControlParams:
     # [per m] less on the cells of the route taken (and beside it): two ways of about the same
     # cost round an obstacle took turns each replan, the robot stopping and backing off between
     route_keep: float = 0.5
+    # the operating area's border (the simulator's terrain) as a virtual critical wall the
+    # behaviours read (``behaviours.fence_points``): evasions and back-offs drove robots off
+    # the terrain, the baselines' most of all; False: only the route keeps inside
+    geofence: bool = True
     route_resolution: float = 0.2  # [m] cells of the route's grid (the map's: 0.4 m cells
     # round the clearance up by up to a cell, which closed the forest trail's bush squeeze)
     route_corridor: float = 2.0  # [m] from the trail, free; beyond it the cost grows
