@@ -17,6 +17,7 @@ from undergrowth.control.behaviours import (
     State,
     StopCritical,
     TactileCreep,
+    Track,
     fence_points,
     maximum_fusion,
     min_speed_fusion,
@@ -345,3 +346,41 @@ def test_the_fence_is_a_critical_wall_the_behaviours_stop_and_back_off_before():
     assert back.evaluate(perceive(fence=behind)).a == 0.0 and back.remaining == 0.0
     back.remaining = 2.5
     assert back.evaluate(perceive()).a == 1.0
+
+
+def test_the_track_keeps_the_way_driven_forward_and_backing_along_it_uses_it_up():
+    tr = Track(step=0.2, length=2.0)
+    for k in range(40):  # 4 m straight along +x, in 0.1 m steps
+        tr.update(0.1 * k, 0.0, 1.0)
+    xs = np.array([x for x, _ in tr.points])
+    assert len(xs) == 11  # 2 m kept, one point per 0.2 m or a little more
+    assert np.all((np.diff(xs) >= 0.2 - 1e-9) & (np.diff(xs) <= 0.3 + 1e-9))
+    assert 3.9 - xs[-1] < 0.2
+    local = tr.local(3.9, 0.0, 0.0)
+    np.testing.assert_allclose(local[:, 1], 0.0, atol=1e-12)
+    assert np.all(local[:, 0] <= 1e-9)  # behind the robot (the newest where it stands)
+    for k in range(5):  # back 0.5 m: the points passed are gone
+        tr.update(3.9 - 0.1 * (k + 1), 0.0, -0.4)
+    assert max(x for x, _ in tr.points) < 3.4 + 0.2
+    with pytest.raises(ValueError, match="track"):
+        Track(step=0.0)
+
+
+def test_back_off_retraces_the_way_the_robot_came():
+    back = BackOff(V)
+    back.remaining = 2.5
+    # the robot came round a left turn (radius r): the way behind it lies on the circle
+    # behind-left (vehicle frame: x < 0, y > 0), and backing along it keeps the curvature
+    th = np.linspace(0.0, 1.2, 25)
+    r = 4.0
+    came = np.column_stack([-r * np.sin(th), r - r * np.cos(th)])  # arc, newest first
+    st = back.evaluate(perceive(track=came[::-1]))
+    assert st.a == 1.0 and st.u.speed < 0.0
+    assert st.u.curvature == pytest.approx(1.0 / r, rel=0.1)  # the arc it came along
+    mirrored = back.evaluate(perceive(track=(came * (1.0, -1.0))[::-1]))
+    assert mirrored.u.curvature == pytest.approx(-st.u.curvature)
+    assert back.evaluate(perceive()).u.curvature == 0.0  # no track: straight back
+    straight = back.evaluate(
+        perceive(track=np.column_stack([-np.arange(0.2, 3.0, 0.2), 0 * np.arange(0.2, 3.0, 0.2)]))
+    )
+    assert straight.u.curvature == pytest.approx(0.0, abs=1e-9)

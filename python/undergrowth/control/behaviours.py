@@ -43,6 +43,7 @@ __all__ = [
     "State",
     "StopCritical",
     "TactileCreep",
+    "Track",
     "fence_points",
     "maximum_fusion",
     "min_speed_fusion",
@@ -70,7 +71,9 @@ class Perception:
     angle [rad] the vehicle drives now; t [s]; routed: the path is a route the navigation
     layer planned round the critical cells of the map (marks included), not the bare trail;
     fence: vehicle-frame (x, y) [m] points (K, 2) of the operating area's border near the
-    robot (a geofence, ``fence_points``), read as critical obstacles, or None."""
+    robot (a geofence, ``fence_points``), read as critical obstacles, or None; track:
+    vehicle-frame (x, y) [m] points (K, 2) of the way the robot came, oldest first
+    (odometry, ``Track``), or None."""
 
     sensors: dict[str, Any]
     bumper: Any = None
@@ -83,6 +86,7 @@ class Perception:
     crab: float = 0.0
     routed: bool = False
     fence: np.ndarray | None = None
+    track: np.ndarray | None = None
     _points: dict[bool, np.ndarray] = field(default_factory=dict, repr=False)
 
     def points(self, critical: bool, vehicle: Any) -> np.ndarray:
@@ -95,6 +99,37 @@ class Perception:
                 pts = np.concatenate([pts, np.column_stack([f, np.ones(len(f))])])
             self._points[critical] = pts
         return self._points[critical]
+
+
+class Track:
+    """Odometry's trail of the way the robot came: world (x, y) [m] of the vehicle origin
+    every step [m] of forward driving, up to length [m]; backing along it uses it up (points
+    within step of the robot, from the newest, are dropped), so a second back-off goes on
+    along the older way. ``local(x, y, yaw)`` gives it in the vehicle frame."""
+
+    def __init__(self, step: float = 0.2, length: float = 8.0) -> None:
+        if step <= 0.0 or length < step:
+            raise ValueError(f"track: need 0 < step <= length, got {step}, {length}")
+        self.step, self.keep = float(step), max(2, int(math.ceil(length / step)) + 1)
+        self.points: list[tuple[float, float]] = []
+
+    def update(self, x: float, y: float, speed: float) -> None:
+        if speed >= 0.0:
+            last = self.points[-1] if self.points else None
+            if last is None or math.hypot(x - last[0], y - last[1]) >= self.step:
+                self.points.append((float(x), float(y)))
+                del self.points[: max(0, len(self.points) - self.keep)]
+        else:
+            while self.points and math.hypot(x - self.points[-1][0],
+                                             y - self.points[-1][1]) < self.step:  # fmt: skip
+                self.points.pop()
+
+    def local(self, x: float, y: float, yaw: float) -> np.ndarray:
+        if not self.points:
+            return np.zeros((0, 2))
+        w = np.asarray(self.points) - (x, y)
+        c, s = math.cos(yaw), math.sin(yaw)
+        return np.column_stack([c * w[:, 0] + s * w[:, 1], -s * w[:, 0] + c * w[:, 1]])
 
 
 def fence_points(
@@ -539,9 +574,9 @@ class EvadeCritical(Behaviour):
 
 class BackOff(Behaviour):
     """The bumper reports a rigid contact, or a critical obstacle has kept the robot stopped
-    for stall_time: back off backoff_distance (unless the rear map is blocked), ask for the
-    contact to be marked critical in the map (``mark``), and make the evasion try the other
-    side next time."""
+    for stall_time: back off backoff_distance (unless the rear map is blocked) along the way
+    the robot came (``Perception.track``), ask for the contact to be marked critical in the
+    map (``mark``), and make the evasion try the other side next time."""
 
     name = "back_off"
 
@@ -598,7 +633,24 @@ class BackOff(Behaviour):
         return 1.0
 
     def output(self, p: Perception) -> Command:
-        return Command(-self.p.reverse_speed, 0.0)
+        return Command(-self.p.reverse_speed, self._retrace(p))
+
+    def _retrace(self, p: Perception) -> float:
+        """[1/m] the curvature that backs along the way the robot came: pure pursuit of the
+        track point retrace_lookahead behind (the ground the body has just crossed, which the
+        forward-looking sensor may never have seen beside it), straight without a track."""
+        look = self.p.retrace_lookahead
+        if look <= 0.0 or p.track is None or len(p.track) == 0:
+            return 0.0
+        w = np.asarray(p.track, dtype=float).reshape(-1, 2)
+        behind = w[w[:, 0] < 0.0]
+        if len(behind) == 0:
+            return 0.0
+        d = np.hypot(behind[:, 0], behind[:, 1])
+        far = np.nonzero(d >= look)[0]
+        x, y = behind[far[-1]] if len(far) else behind[int(np.argmax(d))]
+        k = 2.0 * y / max(x * x + y * y, 1e-6)
+        return float(np.clip(k, -self.p.retrace_max_curvature, self.p.retrace_max_curvature))
 
 
 def weighted_fusion(states: list[State]) -> tuple[float, Command]:

@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from undergrowth.config import Config
-from undergrowth.control.behaviours import Perception, fence_points
+from undergrowth.control.behaviours import Perception, Track, fence_points
 from undergrowth.control.network import Network
 from undergrowth.control.perception import make_perception
 from undergrowth.control.vehicle import ControlParams, Vehicle, VehicleState, control_config
@@ -267,6 +267,7 @@ def drive(
     ts, xy, yaws, speeds = [], [], [], []
     pending = sorted(checkpoints or [])
     in_collision = False
+    track = Track()
     best_s, best_t = 0.0, 0.0
     dt = s.period
     pose = world.vehicle_pose(vehicle.state.x, vehicle.state.y, math.degrees(yaw0))
@@ -282,11 +283,13 @@ def drive(
         if router is not None:
             bearing, dist = router.read(perception, st, t)
         routed = router is not None and router.route is not None
+        track.update(st.x, st.y, st.u)
         border = (
             None if fence is None or not p.geofence else fence_points(fence, st.x, st.y, st.yaw)
         )
         per = Perception(perception.sensors, reading, bearing, dist, to_goal, st.u,
-                         vehicle.curvature(), t, vehicle.crab(), routed, border)  # fmt: skip
+                         vehicle.curvature(), t, vehicle.crab(), routed, border,
+                         track.local(st.x, st.y, st.yaw))  # fmt: skip
         decision = network.step(per)
         ts.append(t), xy.append((st.x, st.y)), yaws.append(st.yaw), speeds.append(st.u)
         res.mode.append(decision.mode)

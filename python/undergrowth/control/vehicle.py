@@ -67,6 +67,11 @@ class ControlParams:
     goal_tolerance: float = 1.5  # [m] goal reached within this distance
     reverse_speed: float = 0.4  # [m/s] backing off
     backoff_distance: float = 2.5  # [m] how far to back off after a contact or a stall
+    # [m] backing off follows the way the robot came, aiming at the track point this far
+    # behind (0: straight back), turning at most retrace_max_curvature [1/m]: straight back
+    # after a turn swung the rear onto ground the forward sensor had never seen
+    retrace_lookahead: float = 1.5
+    retrace_max_curvature: float = 0.6
     stall_time: float = 2.0  # [s] stopped this long by a critical obstacle: back off
     # route (navigation layer above the behaviours, python/undergrowth/control/planner.py)
     # [s] between routes over the map's critical cells; 0: no route, the behaviours follow
