@@ -48,6 +48,7 @@ __all__ = [
     "maximum_fusion",
     "min_speed_fusion",
     "obstacle_points",
+    "to_vehicle_frame",
     "weighted_fusion",
 ]
 
@@ -101,6 +102,13 @@ class Perception:
         return self._points[critical]
 
 
+def to_vehicle_frame(xy: np.ndarray, x: float, y: float, yaw: float) -> np.ndarray:
+    """World (x, y) [m] points (K, 2) in the frame of a vehicle at (x, y) heading yaw [rad]."""
+    w = np.asarray(xy, dtype=float).reshape(-1, 2) - (x, y)
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.column_stack([c * w[:, 0] + s * w[:, 1], -s * w[:, 0] + c * w[:, 1]])
+
+
 class Track:
     """Odometry's trail of the way the robot came: world (x, y) [m] of the vehicle origin
     every step [m] of forward driving, up to length [m]; backing along it uses it up (points
@@ -125,11 +133,7 @@ class Track:
                 self.points.pop()
 
     def local(self, x: float, y: float, yaw: float) -> np.ndarray:
-        if not self.points:
-            return np.zeros((0, 2))
-        w = np.asarray(self.points) - (x, y)
-        c, s = math.cos(yaw), math.sin(yaw)
-        return np.column_stack([c * w[:, 0] + s * w[:, 1], -s * w[:, 0] + c * w[:, 1]])
+        return to_vehicle_frame(np.asarray(self.points).reshape(-1, 2), x, y, yaw)
 
 
 def fence_points(
@@ -161,11 +165,7 @@ def fence_points(
                 [np.full(len(t), fixed), t] if vertical else [t, np.full(len(t), fixed)]
             )
         )
-    if not parts:
-        return np.zeros((0, 2))
-    w = np.concatenate(parts) - (x, y)
-    c, s = math.cos(yaw), math.sin(yaw)
-    return np.column_stack([c * w[:, 0] + s * w[:, 1], -s * w[:, 0] + c * w[:, 1]])
+    return to_vehicle_frame(np.concatenate(parts) if parts else np.zeros((0, 2)), x, y, yaw)
 
 
 @dataclass(frozen=True)

@@ -24,6 +24,7 @@ from typing import Any
 
 import numpy as np
 
+from undergrowth.control.behaviours import to_vehicle_frame
 from undergrowth.pipeline import Pipeline, SectorMap
 
 __all__ = [
@@ -82,9 +83,8 @@ def fill_sectors(
     """Sector maps (all, critical) per region from obstacle cells: world centres xy (K, 2),
     Obstacle types (K,), ratings (K,); pose: 4x4 world_T_vehicle (heading and position)."""
     yaw = math.atan2(pose[1, 0], pose[0, 0])
-    c, s = math.cos(yaw), math.sin(yaw)
-    d = xy - pose[:2, 3]
-    vx, vy = c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]
+    local = to_vehicle_frame(xy, float(pose[0, 3]), float(pose[1, 3]), yaw)
+    vx, vy = local[:, 0], local[:, 1]
     rear, hw = vehicle.front_x - vehicle.length, 0.5 * vehicle.width
     fdx = np.maximum(np.maximum(rear - vx, 0.0), vx - vehicle.front_x)
     fdy = np.maximum(np.maximum(-hw - vy, 0.0), vy - hw)
