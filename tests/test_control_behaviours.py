@@ -16,8 +16,10 @@ from undergrowth.control.behaviours import (
     SlowDown,
     State,
     StopCritical,
+    Swept,
     TactileCreep,
     Track,
+    driven_over,
     fence_points,
     maximum_fusion,
     min_speed_fusion,
@@ -218,6 +220,35 @@ def test_a_passed_bumper_test_holds_through_the_patch_and_ends_where_it_ends():
     assert creep.probed == 0.0
 
 
+def test_the_probe_count_holds_while_the_nearest_field_leaves_the_bumpers_reach_in_the_patch():
+    # course 5008: the evasion bent the path for a cycle, the nearest tactile field along it
+    # lay beyond the bumper's reach, and 4 s of creeping at 0.05 m/s were counted anew
+    from undergrowth.sim.contact import BumperReading
+
+    creep = TactileCreep(V)
+    at_bumper = V.front_x + creep.p.bumper_travel
+    free = BumperReading(0.0, False, (at_bumper, 0.0), "", False)
+    near = (at_bumper, 0.0, 2, 0.75)
+    beyond = (V.front_x + 0.5 * (creep.p.bumper_travel + creep.p.creep_distance), 0.0, 2, 0.75)
+    t = 0.0
+    for _ in range(20):  # half the test: 20 cycles of 0.1 s at creep speed
+        creep.observe(perceive(near, bumper=free, speed=V.creep_speed, t=t))
+        t += 0.1
+    half = creep.probed
+    assert 0.0 < half < creep.probe_after
+    creep.observe(perceive(beyond, bumper=free, speed=V.creep_speed, t=t))  # out of reach
+    t += 0.1
+    assert creep.probed == pytest.approx(half)  # neither counted nor started over
+    while creep.probed < creep.probe_after and t < 30.0:
+        creep.observe(perceive(near, bumper=free, speed=V.creep_speed, t=t))
+        t += 0.1
+    # the whole test took probe_after at creep speed, plus the cycle out of reach and the
+    # first (no time before it); starting over would have cost the 2 s crept before
+    assert t == pytest.approx(creep.probe_after / V.creep_speed + 0.2, abs=0.15)
+    creep.observe(perceive((3.0, 0.0, 2, 0.75), bumper=free, speed=1.0, t=t))  # patch left
+    assert creep.probed == 0.0
+
+
 def test_back_off_on_a_rigid_contact_inhibits_the_rest_and_asks_for_a_mark():
     net = Network(V)
     d = net.step(perceive(bumper=_Bumper(True), speed=0.05, t=0.0))
@@ -364,6 +395,58 @@ def test_the_track_keeps_the_way_driven_forward_and_backing_along_it_uses_it_up(
     assert max(x for x, _ in tr.points) < 3.4 + 0.2
     with pytest.raises(ValueError, match="track"):
         Track(step=0.0)
+
+
+def test_swept_keeps_the_forward_poses_and_backing_off_does_not_use_them_up():
+    sw = Swept(step=0.2, length=2.0)
+    for k in range(40):  # 4 m straight along +x at heading 0.3 rad, 0.1 m steps
+        sw.update(0.1 * k, 0.0, 0.3, 1.0)
+    assert len(sw.poses) == 11 and all(p[2] == 0.3 for p in sw.poses)
+    n = len(sw.poses)
+    for k in range(5):  # backing off: nothing recorded, nothing dropped
+        sw.update(3.9 - 0.1 * (k + 1), 0.0, 0.3, -0.4)
+    assert len(sw.poses) == n
+    local = sw.local(3.9, 0.0, 0.3)
+    assert local.shape == (n, 3)
+    np.testing.assert_allclose(local[:, 2], 0.0, atol=1e-12)  # headings relative to now
+    with pytest.raises(ValueError, match="swept"):
+        Swept(step=0.0)
+
+
+def test_driven_over_is_the_union_of_past_footprints_shrunk_by_the_inset():
+    front, rear, hw = V.front_x, V.front_x - V.length, 0.5 * V.width
+    # the robot drove 3 m straight to where it stands (poses every 0.2 m, vehicle frame)
+    poses = np.column_stack([np.linspace(-3.0, 0.0, 16), np.zeros(16), np.zeros(16)])
+    pts = np.array([
+        (front - 0.15, 0.0),      # inside the current footprint, 0.15 m behind its front
+        (front - 0.05, 0.0),      # within the inset of the front edge: not counted
+        (front + 0.3, 0.0),       # ahead: never covered
+        (-2.0, hw - 0.15),        # covered near the side
+        (-2.0, hw - 0.05),        # within the inset of the side
+        (-2.0, hw + 0.3),         # beside the way
+    ])  # fmt: skip
+    got = driven_over(pts, poses, front, rear, hw, 0.1)
+    assert got.tolist() == [True, False, False, True, False, False]
+    assert not driven_over(pts, None, front, rear, hw, 0.1).any()
+    # a turned pose: the footprint rotates with it
+    turned = np.array([[0.0, 0.0, math.pi / 2]])
+    side = np.array([[0.0, front - 0.15], [-1.0, 0.0]])
+    assert driven_over(side, turned, front, rear, hw, 0.1).tolist() == [True, False]
+    assert driven_over(side, turned * 0.0, front, rear, hw, 0.1).tolist() == [True, True]
+
+
+def test_tactile_fields_the_robot_drove_over_are_not_crept_up_to_again():
+    # after a back-off the robot comes forward again over a patch it drove through before:
+    # a tactile field its footprint covered holds nothing rigid
+    creep = TactileCreep(V)
+    field = (V.front_x + 0.3, 0.0, 2, 0.75)
+    assert creep.evaluate(perceive(field)).a == 1.0  # never driven over: creep
+    # it stood 1 m farther on before it backed off: the field lay under its footprint
+    before = np.array([[1.0, 0.0, 0.0], [0.8, 0.0, 0.0]])
+    assert creep.evaluate(perceive(field, swept=before)).a == 0.0
+    # beside the way it drove: still tested
+    beside = before + (0.0, 0.5 * V.width + 0.3, 0.0)
+    assert creep.evaluate(perceive(field, swept=beside)).a == 1.0
 
 
 def test_back_off_retraces_the_way_the_robot_came():

@@ -74,7 +74,8 @@ class Perception:
     fence: vehicle-frame (x, y) [m] points (K, 2) of the operating area's border near the
     robot (a geofence, ``fence_points``), read as critical obstacles, or None; track:
     vehicle-frame (x, y) [m] points (K, 2) of the way the robot came, oldest first
-    (odometry, ``Track``), or None."""
+    (odometry, ``Track``), or None; swept: vehicle-frame poses (K, 3) of the forward driving
+    behind it (odometry, ``Swept``), or None."""
 
     sensors: dict[str, Any]
     bumper: Any = None
@@ -88,6 +89,7 @@ class Perception:
     routed: bool = False
     fence: np.ndarray | None = None
     track: np.ndarray | None = None
+    swept: np.ndarray | None = None
     _points: dict[bool, np.ndarray] = field(default_factory=dict, repr=False)
 
     def points(self, critical: bool, vehicle: Any) -> np.ndarray:
@@ -134,6 +136,54 @@ class Track:
 
     def local(self, x: float, y: float, yaw: float) -> np.ndarray:
         return to_vehicle_frame(np.asarray(self.points).reshape(-1, 2), x, y, yaw)
+
+
+class Swept:
+    """Odometry's memory of the ground the robot drove over forward: world poses (x, y [m],
+    yaw [rad]) of the vehicle every step [m] of forward driving, up to length [m]. Unlike the
+    ``Track`` it is not used up by backing off: what the footprint covered driving forward,
+    behind a bumper that reported nothing rigid, holds nothing rigid (a rigid contact stops
+    the robot within the bumper's travel, before its footprint). ``local(x, y, yaw)`` gives
+    the poses in the current vehicle frame, (K, 3): x, y, heading."""
+
+    def __init__(self, step: float = 0.2, length: float = 30.0) -> None:
+        if step <= 0.0 or length < step:
+            raise ValueError(f"swept: need 0 < step <= length, got {step}, {length}")
+        self.step, self.keep = float(step), max(2, int(math.ceil(length / step)) + 1)
+        self.poses: list[tuple[float, float, float]] = []
+
+    def update(self, x: float, y: float, yaw: float, speed: float) -> None:
+        if speed <= 0.0:
+            return
+        last = self.poses[-1] if self.poses else None
+        if last is None or math.hypot(x - last[0], y - last[1]) >= self.step:
+            self.poses.append((float(x), float(y), float(yaw)))
+            del self.poses[: max(0, len(self.poses) - self.keep)]
+
+    def local(self, x: float, y: float, yaw: float) -> np.ndarray:
+        if not self.poses:
+            return np.zeros((0, 3))
+        a = np.asarray(self.poses, dtype=float)
+        xy = to_vehicle_frame(a[:, :2], x, y, yaw)
+        return np.column_stack([xy, a[:, 2] - yaw])
+
+
+def driven_over(
+    points: np.ndarray, poses: np.ndarray | None, front_x: float, rear_x: float,
+    half_width: float, inset: float,
+) -> np.ndarray:  # fmt: skip
+    """Mask of vehicle-frame (x, y) points (K, >= 2) that lay, at one of the poses (vehicle
+    frame, (M, 3), ``Swept.local``), inside the footprint [rear_x, front_x] x [-half_width,
+    half_width] shrunk by inset [m] on every side."""
+    pts = np.asarray(points, dtype=float)
+    if poses is None or len(poses) == 0 or len(pts) == 0:
+        return np.zeros(len(pts), dtype=bool)
+    dx = pts[None, :, 0] - poses[:, None, 0]
+    dy = pts[None, :, 1] - poses[:, None, 1]
+    c, s = np.cos(poses[:, 2])[:, None], np.sin(poses[:, 2])[:, None]
+    lx, ly = c * dx + s * dy, -s * dx + c * dy
+    inside = (lx <= front_x - inset) & (lx >= rear_x + inset) & (np.abs(ly) <= half_width - inset)
+    return inside.any(axis=0)
 
 
 def fence_points(
@@ -427,19 +477,20 @@ class TactileCreep(Behaviour):
 
     def observe(self, p: Perception) -> None:
         """Counts the distance crept with a tactile obstacle in the bumper's reach (once per
-        cycle, before ``evaluate``). A passed test holds while the robot stays in the patch
-        (a tactile obstacle within creep_distance): the bumper has shown that where the map
-        puts solid structure the robot meets none, and the rest of the patch is met at
-        probe_speed, where a rigid contact still stops the robot (its spring travel is longer
-        than the stop from probe_speed). Leaving the patch, reversing or a rigid contact
-        starts over."""
+        cycle, before ``evaluate``). The count, and a passed test, hold while the robot stays
+        in the patch (a tactile obstacle within creep_distance): the bumper has shown that
+        where the map puts solid structure the robot meets none, and the rest of the patch is
+        met at probe_speed, where a rigid contact still stops the robot (its spring travel is
+        longer than the stop from probe_speed). The nearest tactile field along the motion
+        may leave the bumper's reach for a cycle (the evasion bends the path, a field is
+        cleared) without the test starting over. Leaving the patch, reversing or a rigid
+        contact starts over."""
         dt = 0.0 if self._last_t is None else max(p.t - self._last_t, 0.0)
         self._last_t = p.t
         reach = self.p.bumper_travel + self.FIELD_HALF
         rigid = p.bumper is not None and p.bumper.rigid
         d = self._distance(p)
-        passed = self.probed >= self.probe_after and d <= self.p.creep_distance
-        if rigid or p.speed < 0.0 or (d > reach and not passed):
+        if rigid or p.speed < 0.0 or d > self.p.creep_distance:
             self.probed = 0.0
         elif d <= reach:
             self.probed += p.speed * dt
@@ -452,6 +503,10 @@ class TactileCreep(Behaviour):
         pts = p.points(False, self.vehicle)
         pts = pts[(pts[:, 2] >= 0.5) & (pts[:, 2] < 1.0)] if len(pts) else pts
         hw = 0.5 * self.vehicle.width
+        if p.swept is not None and len(pts):  # fields the footprint covered: nothing rigid
+            v = self.vehicle
+            pts = pts[~driven_over(pts, p.swept, v.front_x, v.front_x - v.length, hw,
+                                   self.FIELD_HALF)]  # fmt: skip
         d = path_clearance(pts, p.curvature, p.crab, hw, self.vehicle.front_x)
         self._memo = (p, d)
         return d

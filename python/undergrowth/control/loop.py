@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from undergrowth.config import Config
-from undergrowth.control.behaviours import Perception, Track, fence_points
+from undergrowth.control.behaviours import Perception, Swept, Track, fence_points
 from undergrowth.control.network import Network
 from undergrowth.control.perception import make_perception
 from undergrowth.control.vehicle import ControlParams, Vehicle, VehicleState, control_config
@@ -268,6 +268,7 @@ def drive(
     pending = sorted(checkpoints or [])
     in_collision = False
     track = Track()
+    swept = Swept(length=p.swept_length) if p.swept_length > 0.0 else None
     best_s, best_t = 0.0, 0.0
     dt = s.period
     pose = world.vehicle_pose(vehicle.state.x, vehicle.state.y, math.degrees(yaw0))
@@ -284,12 +285,15 @@ def drive(
             bearing, dist = router.read(perception, st, t)
         routed = router is not None and router.route is not None
         track.update(st.x, st.y, st.u)
+        if swept is not None and not reading.rigid:
+            swept.update(st.x, st.y, st.yaw, st.u)
         border = (
             None if fence is None or not p.geofence else fence_points(fence, st.x, st.y, st.yaw)
         )
         per = Perception(perception.sensors, reading, bearing, dist, to_goal, st.u,
                          vehicle.curvature(), t, vehicle.crab(), routed, border,
-                         track.local(st.x, st.y, st.yaw))  # fmt: skip
+                         track.local(st.x, st.y, st.yaw),
+                         None if swept is None else swept.local(st.x, st.y, st.yaw))  # fmt: skip
         decision = network.step(per)
         ts.append(t), xy.append((st.x, st.y)), yaws.append(st.yaw), speeds.append(st.u)
         res.mode.append(decision.mode)

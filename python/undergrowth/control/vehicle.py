@@ -72,6 +72,9 @@ class ControlParams:
     # after a turn swung the rear onto ground the forward sensor had never seen
     retrace_lookahead: float = 1.5
     retrace_max_curvature: float = 0.6
+    # [m] forward driving remembered as driven over (behaviours.Swept): tactile obstacles in
+    # fields the footprint covered are not crept up to again (after a back-off, a loop); 0: off
+    swept_length: float = 30.0
     stall_time: float = 2.0  # [s] stopped this long by a critical obstacle: back off
     # route (navigation layer above the behaviours, python/undergrowth/control/planner.py)
     # [s] between routes over the map's critical cells; 0: no route, the behaviours follow
