@@ -157,3 +157,34 @@ def test_control_config_refines_the_virtual_sensors_over_the_same_regions():
     assert polar.polar_sector_deg == pytest.approx(2.5)
     kept = control_config(base, ControlParams(sensor_cell=0.0)).sensors
     assert (kept.lanes, kept.lane_width, kept.side_cells) == (b.lanes, b.lane_width, b.side_cells)
+
+
+def test_from_probe_speed_the_safety_stop_ends_within_the_bumpers_spring_travel():
+    # the probe pushes on at probe_speed through a patch the bumper tested; a rock hidden
+    # further on must still stop the robot before its footprint: the plate reports rigid at
+    # bumper_threshold, the loop reads it one sensor cycle later, and the stop must end
+    # within what is left of the travel (three quarters of it, and the stop from 0.3 m/s
+    # takes 6 mm of the 60 mm)
+    from undergrowth import sim
+
+    p = ControlParams()
+    dt = sim.sensor("ravon_lms291_pan").period
+    v = Vehicle(ug.Config(), p, VehicleState(u=p.probe_speed))
+    v.command(p.probe_speed, 0.0)
+    x0 = v.state.x
+    v.step(dt)  # the cycle in which the deflection crossed the threshold unseen
+    v.emergency_stop()
+    for _ in range(1000):
+        if v.state.u <= 0.0:
+            break
+        v.step(dt)
+    assert v.state.u == 0.0
+    left = p.bumper_travel - p.bumper_threshold
+    assert v.state.x - x0 <= 0.75 * left
+    # from a tenth over the speed whose braking distance is the travel left, the stop would
+    # not fit: the bound is a real one
+    v = Vehicle(ug.Config(), p, VehicleState(u=1.1 * math.sqrt(2.0 * p.emergency_decel * left)))
+    v.emergency_stop()
+    while v.state.u > 0.0:
+        v.step(dt)
+    assert v.state.x > left
