@@ -47,7 +47,7 @@ AnalysisParams AnalysisParams::From(const Config& c) {
     return a;
 }
 
-void ColumnData::ResetPerPoint() {
+void ColumnData::ResetPerPoint(const float* elevations) {
     const std::size_t n = p.size();
     height.assign(n, std::numeric_limits<float>::quiet_NaN());
     cls.assign(n, PointClass::kUnknown);
@@ -60,7 +60,7 @@ void ColumnData::ResetPerPoint() {
     elevation.resize(n);
     top_elevation = -std::numeric_limits<float>::infinity();
     for (std::size_t i = 0; i < n; ++i) {
-        elevation[i] = FastAtan2(p[i].z - sensor_z, p[i].s);
+        elevation[i] = elevations != nullptr ? elevations[i] : FastAtan2(p[i].z - sensor_z, p[i].s);
         top_elevation = std::max(top_elevation, elevation[i]);
     }
 }
@@ -171,13 +171,23 @@ bool ColumnData::SurfaceSeen(std::size_t i, float before, float after, float bea
     return true;
 }
 
-float EstimateBeamSpacing(ColumnData* col, float fallback) {
+float EstimateBeamSpacing(ColumnData* col, float fallback, const float* arrival) {
     constexpr float kSameBeam = 0.02F * 3.14159265F / 180.0F;  // firings of one beam
     constexpr float kMaxGap = 5.0F * 3.14159265F / 180.0F;
     std::vector<float>& e = col->scratch;
-    e.assign(col->elevation.begin(), col->elevation.end());
-    QuantisedSortBy(
-        &e, &col->sort_scratch, [](float v) { return v; }, [](float a, float b) { return a < b; });
+    const auto less = [](float a, float b) { return a < b; };
+    bool sorted = false;
+    if (arrival != nullptr) {
+        // Beam by beam, top down or bottom up: turned ascending, then a budgeted insertion
+        // sort orders the few firings out of place; past the budget the general sort ends it.
+        const std::size_t n = col->elevation.size();
+        e.assign(arrival, arrival + n);
+        if (n > 1 && e.front() > e.back()) std::reverse(e.begin(), e.end());
+        sorted = InsertionSort(e.data(), n, less, 2 * n + 16);
+    } else {
+        e.assign(col->elevation.begin(), col->elevation.end());
+    }
+    if (!sorted) QuantisedSortBy(&e, &col->sort_scratch, [](float v) { return v; }, less);
     // Distinct elevations (one per beam).
     std::vector<float>& beams = col->beam_elevation;
     beams.clear();

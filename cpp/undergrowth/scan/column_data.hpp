@@ -98,8 +98,9 @@ struct ColumnData {
 
     std::size_t size() const { return p.size(); }
     /// Sizes the per-point vectors for p.size() points, clears their contents and computes the
-    /// elevations (sensor_z must be set).
-    void ResetPerPoint();
+    /// elevations (sensor_z must be set), or takes them from `elevations` (p.size() values,
+    /// FastAtan2(p[i].z - sensor_z, p[i].s) computed by the caller).
+    void ResetPerPoint(const float* elevations = nullptr);
     /// Recomputes height and class of every point from the profile (flags stay).
     void Classify(const ClassBands& bands);
 
@@ -135,7 +136,9 @@ struct ColumnData {
 
 /// Median elevation step between the column's returns [rad], ignoring near-equal elevations
 /// (several firings of one beam in an azimuth bin); `fallback` when fewer than 3 steps exist.
-/// Also fills the column's table of local spacings (see SpacingAt).
-float EstimateBeamSpacing(ColumnData* col, float fallback);
+/// Also fills the column's table of local spacings (see SpacingAt). `arrival`, if given, holds
+/// the same elevations as col->elevation in the order the sensor delivered them (any order is
+/// correct; a nearly monotonic one, a ring scanner's column, is sorted in about one pass).
+float EstimateBeamSpacing(ColumnData* col, float fallback, const float* arrival = nullptr);
 
 }  // namespace undergrowth::scan

@@ -228,11 +228,20 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
     }
     const ColumnFrame frame =
         MakeColumnFrame(sensor.x, sensor.y, sensor.z, dir_x, dir_y, config_.vehicle);
-    // 2. In-plane coordinates, sorted ascending by s (ties by z, then input order).
+    // 2. In-plane coordinates, sorted ascending by s (ties by z, then input order: the position
+    //    in the column, which Gather keeps in input order).
     sorted_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
         const float s = static_cast<float>(begin[i].dx * frame.dir_x + begin[i].dy * frame.dir_y);
-        sorted_[i] = {{s, begin[i].z}, begin[i].index};
+        sorted_[i] = {{s, begin[i].z}, static_cast<std::int32_t>(i)};
+    }
+    // The elevations in arrival order, for the beam spacing: a ring scanner delivers a column
+    // beam by beam, nearly ordered by elevation, so sorting them costs a pass (the s order of
+    // a cluttered column is far from it). The same arithmetic as ColumnData::ResetPerPoint.
+    arrival_elevation_.resize(n);
+    const auto sensor_z = static_cast<float>(sensor.z);
+    for (std::size_t i = 0; i < n; ++i) {
+        arrival_elevation_[i] = FastAtan2(sorted_[i].p.z - sensor_z, sorted_[i].p.s);
     }
     QuantisedSortBy(
         &sorted_, &sort_scratch_, [](const Sorted& a) { return a.p.s; },
@@ -242,14 +251,19 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
             return a.index < b.index;
         });
     ColumnData& col = col_;
-    col.sensor_z = static_cast<float>(sensor.z);
+    col.sensor_z = sensor_z;
     col.p.resize(n);
-    for (std::size_t i = 0; i < n; ++i) col.p[i] = sorted_[i].p;
-    col.ResetPerPoint();
+    sorted_elevation_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        col.p[i] = sorted_[i].p;
+        sorted_elevation_[i] = arrival_elevation_[static_cast<std::size_t>(sorted_[i].index)];
+    }
+    col.ResetPerPoint(sorted_elevation_.data());
     col.beam_elevation.clear();
     col.beam_gap.clear();
     col.beam_spacing = params_.beam_spacing > 0.0F ? params_.beam_spacing
-                                                   : EstimateBeamSpacing(&col, kDefaultBeamSpacing);
+                                                   : EstimateBeamSpacing(&col, kDefaultBeamSpacing,
+                                                                         arrival_elevation_.data());
     // 3. Ground representatives (Eq. 1-2) from gr_0 beneath the front of the footprint.
     const PlanePoint gr0{static_cast<float>(frame.gr0_s), 0.0F};
     reps_.clear();
@@ -278,7 +292,7 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
     float angle_of = 0.0F;  // the slope `angle` belongs to
     float angle = 0.0F;
     for (std::size_t i = 0; i < n; ++i) {
-        const auto idx = static_cast<std::size_t>(sorted_[i].index);
+        const auto idx = static_cast<std::size_t>(begin[sorted_[i].index].index);
         out->label[idx] = static_cast<std::uint8_t>(col.cls[i]);
         out->ground_distance[idx] = col.height[i];
         out->column[idx] = key;
@@ -302,7 +316,8 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
         out->ground.push_back(nodes[k]);
         out->ground_column.push_back(key);
         const std::int32_t pt = node_points[k];
-        out->ground_index.push_back(pt < 0 ? -1 : sorted_[static_cast<std::size_t>(pt)].index);
+        out->ground_index.push_back(
+            pt < 0 ? -1 : begin[sorted_[static_cast<std::size_t>(pt)].index].index);
     }
     out->roughness.insert(out->roughness.end(), col.windows.begin(), col.windows.end());
 }

@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
 
+#include "undergrowth/core/fast_math.hpp"
 #include "undergrowth/scan/column.hpp"
 #include "undergrowth/scan/column_data.hpp"
 
@@ -98,6 +100,54 @@ TEST(ColumnData, SpacingTableEqualsTheSearch) {
             ASSERT_EQ(fast[q], col.SpacingAt(queries[q]))
                 << "trial " << trial << " e " << queries[q];
         }
+    }
+}
+
+// The beam spacing from the elevations in arrival order (descending, as a ring scanner
+// delivers a column top down, ascending, a few firings out of place, or shuffled beyond the
+// insertion sort's budget) equals the spacing from the s-ordered column, table and all.
+TEST(ColumnData, BeamSpacingFromArrivalOrderEqualsTheGeneralSort) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(0.0F, 1.0F);
+    for (int trial = 0; trial < 60; ++trial) {
+        ColumnData ref;
+        ref.sensor_z = 1.7F;
+        const int beams = 4 + static_cast<int>(u(rng) * 120);
+        float e = -0.45F;
+        std::vector<PlanePoint> arrival;  // top down, two firings of some beams
+        for (int k = 0; k < beams; ++k) {
+            e += (u(rng) < 0.2F ? 0.02F : 0.003F) * (0.5F + u(rng));
+            const float s = 3.0F + 30.0F * u(rng);
+            arrival.push_back({s, ref.sensor_z + s * std::tan(e)});
+            if (u(rng) < 0.3F) arrival.push_back({s * 1.01F, ref.sensor_z + s * std::tan(e)});
+        }
+        std::reverse(arrival.begin(), arrival.end());
+        const int order = trial % 4;  // 0 descending, 1 ascending, 2 a few swaps, 3 shuffled
+        if (order == 1) std::reverse(arrival.begin(), arrival.end());
+        if (order == 2) {
+            for (std::size_t k = 1; k < arrival.size(); k += 7)
+                std::swap(arrival[k - 1], arrival[k]);
+        }
+        if (order == 3) std::shuffle(arrival.begin(), arrival.end(), rng);
+        std::vector<PlanePoint> by_s = arrival;
+        std::stable_sort(by_s.begin(), by_s.end(),
+                         [](const PlanePoint& a, const PlanePoint& b) { return a.s < b.s; });
+        ref.p = by_s;
+        ref.ResetPerPoint();
+        const float want = EstimateBeamSpacing(&ref, 0.01F);
+        ColumnData col;
+        col.sensor_z = ref.sensor_z;
+        col.p = by_s;
+        col.ResetPerPoint();
+        std::vector<float> elev;
+        for (const PlanePoint& q : arrival) {
+            elev.push_back(FastAtan2(q.z - col.sensor_z, q.s));  // ResetPerPoint's arithmetic
+        }
+        const float got = EstimateBeamSpacing(&col, 0.01F, elev.data());
+        ASSERT_EQ(got, want) << "trial " << trial << " order " << order;
+        ASSERT_EQ(col.beam_elevation, ref.beam_elevation) << "trial " << trial;
+        ASSERT_EQ(col.beam_gap, ref.beam_gap) << "trial " << trial;
+        ASSERT_EQ(col.beam_lut, ref.beam_lut) << "trial " << trial;
     }
 }
 
