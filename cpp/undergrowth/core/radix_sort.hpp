@@ -79,8 +79,9 @@ void RadixSortBy(std::vector<T>* v, std::vector<T>* tmp, Key key) {
 
 namespace undergrowth {
 
-/// Sorts v by `less`, a strict weak order led by the float value(element): a two-pass radix sort
-/// by value quantised to 16 bits over its range, then insertion sort, which only has to order
+/// Sorts v by `less`, a strict weak order led by the float value(element): a radix sort by value
+/// quantised over its range (one pass over about 2n quanta below 256 elements, two passes over
+/// 16 bits from there), then insertion sort, which only has to order
 /// elements within one quantum of each other. Falls back to std::sort when the values are not
 /// finite or the fix-up would cost more than a few moves per element. The result is what
 /// std::stable_sort(v, less) gives.
@@ -102,6 +103,38 @@ void QuantisedSortBy(std::vector<T>* v, std::vector<T>* tmp, Value value, Less l
     }
     if (!(range > 0.0) || !(range < 1e30)) {
         std::stable_sort(v->begin(), v->end(), less);
+        return;
+    }
+    if (n < 256) {
+        // One stable counting pass over about 2n quanta (a map column of a ring scanner, some
+        // 60 returns): the histogram's fixed cost dominates at these sizes.
+        unsigned bits = 1;
+        while ((std::size_t{1} << bits) < 2 * n) ++bits;  // at most 512 (n < 256)
+        const std::size_t bins = std::size_t{1} << bits;
+        const float top = static_cast<float>(bins - 1);
+        const float scale = static_cast<float>(static_cast<double>(bins - 1) / range) * 0.99999F;
+        thread_local std::vector<std::uint16_t> key1;
+        key1.resize(n);
+        tmp->resize(n);
+        std::array<std::uint32_t, 512> count;  // NOLINT: the first `bins` are cleared
+        std::fill(count.begin(), count.begin() + static_cast<std::ptrdiff_t>(bins), 0U);
+        for (std::size_t i = 0; i < n; ++i) {
+            const float q = (value((*v)[i]) - lo) * scale;
+            const auto k = static_cast<std::uint16_t>(q > 0.0F ? (q < top ? q : top) : 0.0F);
+            key1[i] = k;
+            ++count[k];
+        }
+        std::uint32_t sum = 0;
+        for (std::size_t b = 0; b < bins; ++b) {
+            const std::uint32_t here = count[b];
+            count[b] = sum;
+            sum += here;
+        }
+        T* a = v->data();
+        T* t = tmp->data();
+        for (std::size_t i = 0; i < n; ++i) t[count[key1[i]]++] = a[i];
+        std::copy(t, t + n, a);
+        if (!InsertionSort(a, n, less, 8 * n + 64)) std::stable_sort(v->begin(), v->end(), less);
         return;
     }
     // Two stable passes, low byte then high byte, each key computed once.
