@@ -105,6 +105,9 @@ void QuantisedSortBy(std::vector<T>* v, std::vector<T>* tmp, Value value, Less l
         std::stable_sort(v->begin(), v->end(), less);
         return;
     }
+    thread_local std::vector<std::uint16_t> key;
+    key.resize(n);
+    tmp->resize(n);
     if (n < 256) {
         // One stable counting pass over about 2n quanta (a map column of a ring scanner, some
         // 60 returns): the histogram's fixed cost dominates at these sizes.
@@ -113,15 +116,12 @@ void QuantisedSortBy(std::vector<T>* v, std::vector<T>* tmp, Value value, Less l
         const std::size_t bins = std::size_t{1} << bits;
         const float top = static_cast<float>(bins - 1);
         const float scale = static_cast<float>(static_cast<double>(bins - 1) / range) * 0.99999F;
-        thread_local std::vector<std::uint16_t> key1;
-        key1.resize(n);
-        tmp->resize(n);
         std::array<std::uint32_t, 512> count;  // NOLINT: the first `bins` are cleared
         std::fill(count.begin(), count.begin() + static_cast<std::ptrdiff_t>(bins), 0U);
         for (std::size_t i = 0; i < n; ++i) {
             const float q = (value((*v)[i]) - lo) * scale;
             const auto k = static_cast<std::uint16_t>(q > 0.0F ? (q < top ? q : top) : 0.0F);
-            key1[i] = k;
+            key[i] = k;
             ++count[k];
         }
         std::uint32_t sum = 0;
@@ -132,18 +132,15 @@ void QuantisedSortBy(std::vector<T>* v, std::vector<T>* tmp, Value value, Less l
         }
         T* a = v->data();
         T* t = tmp->data();
-        for (std::size_t i = 0; i < n; ++i) t[count[key1[i]]++] = a[i];
+        for (std::size_t i = 0; i < n; ++i) t[count[key[i]]++] = a[i];
         std::copy(t, t + n, a);
         if (!InsertionSort(a, n, less, 8 * n + 64)) std::stable_sort(v->begin(), v->end(), less);
         return;
     }
     // Two stable passes, low byte then high byte, each key computed once.
     const float scale = static_cast<float>(65535.0 / range) * 0.99999F;
-    thread_local std::vector<std::uint16_t> key;
     thread_local std::vector<std::uint16_t> key_tmp;
-    key.resize(n);
     key_tmp.resize(n);
-    tmp->resize(n);
     std::array<std::uint32_t, 256> low{};
     std::array<std::uint32_t, 256> high{};
     for (std::size_t i = 0; i < n; ++i) {

@@ -230,18 +230,17 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
         MakeColumnFrame(sensor.x, sensor.y, sensor.z, dir_x, dir_y, config_.vehicle);
     // 2. In-plane coordinates, sorted ascending by s (ties by z, then input order: the position
     //    in the column, which Gather keeps in input order).
+    //    With them the elevations in arrival order, for the beam spacing: a ring scanner
+    //    delivers a column beam by beam, nearly ordered by elevation, so sorting them costs a
+    //    pass (the s order of a cluttered column is far from it). The same arithmetic as
+    //    ColumnData::ResetPerPoint.
     sorted_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        const float s = static_cast<float>(begin[i].dx * frame.dir_x + begin[i].dy * frame.dir_y);
-        sorted_[i] = {{s, begin[i].z}, static_cast<std::int32_t>(i)};
-    }
-    // The elevations in arrival order, for the beam spacing: a ring scanner delivers a column
-    // beam by beam, nearly ordered by elevation, so sorting them costs a pass (the s order of
-    // a cluttered column is far from it). The same arithmetic as ColumnData::ResetPerPoint.
     arrival_elevation_.resize(n);
     const auto sensor_z = static_cast<float>(sensor.z);
     for (std::size_t i = 0; i < n; ++i) {
-        arrival_elevation_[i] = FastAtan2(sorted_[i].p.z - sensor_z, sorted_[i].p.s);
+        const float s = static_cast<float>(begin[i].dx * frame.dir_x + begin[i].dy * frame.dir_y);
+        sorted_[i] = {{s, begin[i].z}, static_cast<std::int32_t>(i)};
+        arrival_elevation_[i] = FastAtan2(sorted_[i].p.z - sensor_z, s);
     }
     QuantisedSortBy(
         &sorted_, &sort_scratch_, [](const Sorted& a) { return a.p.s; },

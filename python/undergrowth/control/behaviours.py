@@ -42,8 +42,10 @@ __all__ = [
     "SlowDown",
     "State",
     "StopCritical",
+    "Swept",
     "TactileCreep",
     "Track",
+    "driven_over",
     "fence_points",
     "maximum_fusion",
     "min_speed_fusion",
@@ -504,9 +506,8 @@ class TactileCreep(Behaviour):
         pts = pts[(pts[:, 2] >= 0.5) & (pts[:, 2] < 1.0)] if len(pts) else pts
         hw = 0.5 * self.vehicle.width
         if p.swept is not None and len(pts):  # fields the footprint covered: nothing rigid
-            v = self.vehicle
-            pts = pts[~driven_over(pts, p.swept, v.front_x, v.front_x - v.length, hw,
-                                   self.FIELD_HALF)]  # fmt: skip
+            rear = self.body[0]
+            pts = pts[~driven_over(pts, p.swept, self.vehicle.front_x, rear, hw, self.FIELD_HALF)]
         d = path_clearance(pts, p.curvature, p.crab, hw, self.vehicle.front_x)
         self._memo = (p, d)
         return d
