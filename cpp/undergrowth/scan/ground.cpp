@@ -33,25 +33,64 @@ struct CandidateTracker {
 
 // The nearest point q of M_i (in_cone) within lookahead ahead of candidate c that lies lower
 // than c by more than the climb limit allows over their distance; -1 if there is none.
+// "Lower by more than tan_climb * ds" is key[q] < key[c] with key = z + tan_climb * s, so the
+// search follows the chain of next-lower keys: every index between q and lower[q] has a key
+// at least key[q], and none of them can undercut c where q cannot. The exact test decides on
+// the points the chain stops at; its threshold is key[c] plus a margin far above the rounding
+// of either form, so the chain never skips a point the exact test would take.
 template <class InCone>
 std::int32_t Undercut(const PlanePoint* points, std::int32_t count, std::int32_t c,
-                      const InCone& in_cone, const RepresentativeSearch& search) {
+                      const InCone& in_cone, const RepresentativeSearch& search,
+                      const double* key, const std::int32_t* lower) {
     const PlanePoint& pc = points[c];
     const double end = pc.s + search.lookahead;
-    for (std::int32_t k = c + 1; k < count && points[k].s <= end; ++k) {
+    const double threshold = key[c] + 1e-9;
+    std::int32_t k = c + 1;
+    while (k < count) {
+        while (k < count && key[k] >= threshold) k = lower[k];
+        if (k >= count || !(points[k].s <= end)) return -1;
         const double ds = points[k].s - pc.s;
         if (ds > 0.0 && pc.z - points[k].z > search.tan_climb * ds && in_cone(points[k])) {
             return k;
         }
+        ++k;
     }
     return -1;
+}
+
+// key[k] = z + tan_climb * s and lower[k], the nearest index after k with a smaller key
+// (count where there is none), by one sweep with a stack.
+void NextLower(const PlanePoint* points, std::int32_t count, double tan_climb,
+               RepresentativeScratch* scratch) {
+    const auto n = static_cast<std::size_t>(count);
+    scratch->key.resize(n);
+    scratch->lower.resize(n);
+    scratch->stack.resize(n);
+    double* key = scratch->key.data();
+    std::int32_t* lower = scratch->lower.data();
+    std::int32_t* stack = scratch->stack.data();
+    for (std::size_t k = 0; k < n; ++k) {
+        key[k] = static_cast<double>(points[k].z) + tan_climb * static_cast<double>(points[k].s);
+    }
+    std::size_t top = 0;  // stack[0, top): indices with strictly increasing keys, top last
+    for (std::int32_t k = count; k-- > 0;) {
+        while (top > 0 && key[stack[top - 1]] >= key[k]) --top;
+        lower[k] = top > 0 ? stack[top - 1] : count;
+        stack[top++] = k;
+    }
 }
 
 }  // namespace
 
 void ExtractRepresentatives(const PlanePoint* points, std::size_t n, PlanePoint gr0,
-                            const RepresentativeSearch& search, std::vector<std::int32_t>* reps) {
+                            const RepresentativeSearch& search, std::vector<std::int32_t>* reps,
+                            RepresentativeScratch* scratch) {
     const auto count = static_cast<std::int32_t>(n);
+    RepresentativeScratch local;
+    if (scratch == nullptr) scratch = &local;
+    NextLower(points, count, search.tan_climb, scratch);
+    const double* key = scratch->key.data();
+    const std::int32_t* lower = scratch->lower.data();
     double gs = gr0.s;
     double gz = gr0.z;
     double last_slope = 0.0;  // of the last segment gr_{i-1} -> gr_i
@@ -107,8 +146,8 @@ void ExtractRepresentatives(const PlanePoint* points, std::size_t n, PlanePoint 
         // Beyond the paper: a candidate that a return shortly ahead undercuts by more than the
         // descent limit cannot be load-bearing: the beam passed beneath or through it (a grass
         // top, a twig). The surface goes to that penetrating return instead, if it lies in M_i.
-        for (std::int32_t q = Undercut(points, count, next, in_cone, search); q >= 0;
-             q = Undercut(points, count, next, in_cone, search)) {
+        for (std::int32_t q = Undercut(points, count, next, in_cone, search, key, lower);
+             q >= 0; q = Undercut(points, count, next, in_cone, search, key, lower)) {
             next = q;
         }
         reps->push_back(next);

@@ -45,8 +45,15 @@ struct RepresentativeSearch {
 /// Cost: the window of each representative is scanned once, and a forward search past an empty
 /// window never revisits the points it skips, so the search is linear in the number of points
 /// times the (small) number of points per d_min window.
+/// `scratch` (optional) keeps the search's buffers between calls.
+struct RepresentativeScratch {
+    std::vector<double> key;
+    std::vector<std::int32_t> lower;
+    std::vector<std::int32_t> stack;
+};
 void ExtractRepresentatives(const PlanePoint* points, std::size_t n, PlanePoint gr0,
-                            const RepresentativeSearch& search, std::vector<std::int32_t>* reps);
+                            const RepresentativeSearch& search, std::vector<std::int32_t>* reps,
+                            RepresentativeScratch* scratch = nullptr);
 
 /// Beyond the paper: removes from `reps` (indices into `points`, ascending in s) every
 /// representative that a beam passed beneath. Each return q of a vertical scan was reached by a

@@ -268,7 +268,7 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
     reps_.clear();
     RepresentativeSearch search = params_.search;
     search.gap_above = sensor.z;  // the gap rule judges points hit by rising beams
-    ExtractRepresentatives(col.p.data(), n, gr0, search, &reps_);
+    ExtractRepresentatives(col.p.data(), n, gr0, search, &reps_, &rep_scratch_);
     // (Beyond the paper: no representative may float over a beam that passed beneath it.)
     DropFloatingRepresentatives(col.p.data(), n, col.sensor_z, params_.floating_margin, &reps_,
                                 &col.scratch);

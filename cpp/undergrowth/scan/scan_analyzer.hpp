@@ -83,6 +83,7 @@ private:
     std::vector<double> dx_;
     std::vector<double> dy_;
     std::vector<std::int32_t> reps_;
+    RepresentativeScratch rep_scratch_;
     ColumnData col_;
     std::int32_t next_cluster_ = 0;
 };
