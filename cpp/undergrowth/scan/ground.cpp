@@ -40,8 +40,8 @@ struct CandidateTracker {
 // of either form, so the chain never skips a point the exact test would take.
 template <class InCone>
 std::int32_t Undercut(const PlanePoint* points, std::int32_t count, std::int32_t c,
-                      const InCone& in_cone, const RepresentativeSearch& search,
-                      const double* key, const std::int32_t* lower) {
+                      const InCone& in_cone, const RepresentativeSearch& search, const double* key,
+                      const std::int32_t* lower) {
     const PlanePoint& pc = points[c];
     const double end = pc.s + search.lookahead;
     const double threshold = key[c] + 1e-9;
@@ -146,8 +146,8 @@ void ExtractRepresentatives(const PlanePoint* points, std::size_t n, PlanePoint 
         // Beyond the paper: a candidate that a return shortly ahead undercuts by more than the
         // descent limit cannot be load-bearing: the beam passed beneath or through it (a grass
         // top, a twig). The surface goes to that penetrating return instead, if it lies in M_i.
-        for (std::int32_t q = Undercut(points, count, next, in_cone, search, key, lower);
-             q >= 0; q = Undercut(points, count, next, in_cone, search, key, lower)) {
+        for (std::int32_t q = Undercut(points, count, next, in_cone, search, key, lower); q >= 0;
+             q = Undercut(points, count, next, in_cone, search, key, lower)) {
             next = q;
         }
         reps->push_back(next);
