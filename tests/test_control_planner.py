@@ -152,3 +152,54 @@ def test_the_route_keeps_its_side_of_an_obstacle_when_both_sides_cost_about_the_
         assert router.route is not None and side(router) == 1.0
         router.replan(world, 1.0, -0.5)  # now right of it
         assert side(router) == expect  # kept (hysteresis), or flipped without it
+
+
+# The sweeps the planner used before the C++ wavefront: the reference it must equal exactly.
+_STEPS = [(dr, dc, math.sqrt(2.0) if dr and dc else 1.0)
+          for dr in (-1, 0, 1) for dc in (-1, 0, 1) if dr or dc]  # fmt: skip
+
+
+def _sweep_reference(d: np.ndarray, cost: np.ndarray) -> np.ndarray:
+    ny, nx = d.shape
+    while True:
+        best = d
+        for dr, dc, step in _STEPS:
+            shifted = np.full_like(d, np.inf)
+            rs, re, cs, ce = max(0, -dr), min(ny, ny - dr), max(0, -dc), min(nx, nx - dc)
+            shifted[rs:re, cs:ce] = d[rs + dr : re + dr, cs + dc : ce + dc]
+            best = np.minimum(best, shifted + step * cost)
+        if np.array_equal(best, d):
+            return d
+        d = best
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_the_wavefront_equals_sweeping_until_nothing_changes(seed):
+    from undergrowth import _core
+
+    rng = np.random.default_rng(seed)
+    ny, nx = rng.integers(1, 40, size=2)
+    cost = rng.uniform(0.0, 3.0, (ny, nx)).round(int(rng.integers(0, 4)))  # ties too
+    cost[rng.random((ny, nx)) < 0.25] = np.inf  # blocked cells
+    d = np.full((ny, nx), np.inf)
+    for _ in range(int(rng.integers(1, 4))):  # one or more sources, with their own start costs
+        d[rng.integers(ny), rng.integers(nx)] = float(rng.integers(0, 3))
+    got = _core.relax_wavefront(d, cost)
+    assert np.array_equal(got, _sweep_reference(d, cost))  # bit for bit, inf where unreachable
+    assert np.array_equal(d[np.isfinite(d)], np.minimum(d, got)[np.isfinite(d)])  # d untouched
+
+
+def test_the_wavefront_names_bad_input():
+    from undergrowth import _core
+
+    d = np.zeros((3, 4))
+    with pytest.raises(ValueError, match="shape"):
+        _core.relax_wavefront(d, np.ones((4, 3)))
+    with pytest.raises(ValueError, match=r"cost: must be >= 0 or inf, got -1 at row 1, column 2"):
+        cost = np.ones((3, 4))
+        cost[1, 2] = -1.0
+        _core.relax_wavefront(d, cost)
+    with pytest.raises(ValueError, match="cost.*nan"):
+        _core.relax_wavefront(d, np.full((3, 4), np.nan))
+    with pytest.raises(ValueError, match="d: must be a number or"):
+        _core.relax_wavefront(np.full((3, 4), -np.inf), np.ones((3, 4)))

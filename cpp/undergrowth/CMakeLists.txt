@@ -40,5 +40,9 @@ add_library(undergrowth_pipeline STATIC pipeline/pipeline.cpp)
 target_link_libraries(undergrowth_pipeline PUBLIC undergrowth_scan undergrowth_memory undergrowth_sensors)
 target_compile_options(undergrowth_pipeline PRIVATE -Wall -Wextra -Wpedantic)
 
+add_library(undergrowth_plan STATIC plan/wavefront.cpp)
+target_link_libraries(undergrowth_plan PUBLIC undergrowth_core)
+target_compile_options(undergrowth_plan PRIVATE -Wall -Wextra -Wpedantic)
+
 add_library(undergrowth::core ALIAS undergrowth_core)
 add_library(undergrowth::scan ALIAS undergrowth_scan)

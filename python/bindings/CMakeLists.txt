@@ -11,7 +11,7 @@ execute_process(
 find_package(nanobind CONFIG REQUIRED)
 
 nanobind_add_module(_core NB_STATIC core_ext.cpp)
-target_link_libraries(_core PRIVATE undergrowth_scan undergrowth_pipeline)
+target_link_libraries(_core PRIVATE undergrowth_scan undergrowth_pipeline undergrowth_plan)
 target_compile_definitions(_core PRIVATE UNDERGROWTH_VERSION="${PROJECT_VERSION}")
 install(TARGETS _core LIBRARY DESTINATION undergrowth COMPONENT python)
 

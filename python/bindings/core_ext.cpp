@@ -24,6 +24,7 @@
 #include "undergrowth/core/types.hpp"
 #include "undergrowth/memory/layers.hpp"
 #include "undergrowth/pipeline/pipeline.hpp"
+#include "undergrowth/plan/wavefront.hpp"
 #include "undergrowth/scan/scan_analyzer.hpp"
 
 namespace nb = nanobind;
@@ -442,6 +443,29 @@ ug::sensors::SectorRegion RegionFromDict(const nb::dict& d) {
     return r;
 }
 
+// ---- planning --------------------------------------------------------------------------------
+
+using Grid2 = nb::ndarray<const double, nb::ndim<2>, nb::c_contig, nb::device::cpu>;
+
+nb::ndarray<nb::numpy, double> RelaxWavefront(const Grid2& d, const Grid2& cost) {
+    if (d.shape(0) != cost.shape(0) || d.shape(1) != cost.shape(1)) {
+        throw std::invalid_argument("cost: expected the shape of d (" + std::to_string(d.shape(0)) +
+                                    ", " + std::to_string(d.shape(1)) + "), got (" +
+                                    std::to_string(cost.shape(0)) + ", " +
+                                    std::to_string(cost.shape(1)) + ")");
+    }
+    const std::size_t rows = d.shape(0);
+    const std::size_t cols = d.shape(1);
+    std::vector<double> out(d.data(), d.data() + rows * cols);
+    std::string error;
+    {
+        nb::gil_scoped_release release;
+        error = ug::plan::RelaxWavefront(out.data(), cost.data(), rows, cols);
+    }
+    if (!error.empty()) throw std::invalid_argument(error);
+    return ToNumpy(std::move(out), {rows, cols});
+}
+
 }  // namespace
 
 NB_MODULE(_core, m) {
@@ -466,6 +490,10 @@ NB_MODULE(_core, m) {
         .value("HARMLESS_OVERHANG", ug::Obstacle::kHarmlessOverhang)
         .value("NEGATIVE", ug::Obstacle::kNegative)
         .value("STEP", ug::Obstacle::kStep);
+
+    m.def("relax_wavefront", &RelaxWavefront, "d"_a, "cost"_a,
+          "Cost to come over an 8-connected grid from the cells with finite d (Dijkstra): "
+          "d[u] = min(d[u], d[v] + step * cost[u]), step 1 or sqrt(2); a new array");
 
     nb::class_<ug::Config>(m, "CoreConfig", "The C++ configuration (all sections)")
         .def(nb::init<>())

@@ -57,11 +57,21 @@ def as_pose(value: Any, name: str) -> np.ndarray:
         raise ValueError(f"{name}: expected a 4x4 matrix ({e})") from None
     if m.shape != (4, 4):
         raise ValueError(f"{name}: expected shape (4, 4), got {m.shape}")
-    if not np.all(np.isfinite(m)):
+    if not np.isfinite(m).all():
         raise ValueError(f"{name}: must be finite")
-    if not np.allclose(m[3], [0.0, 0.0, 0.0, 1.0], atol=1e-9):
+    # np.allclose's tolerances (atol + 1e-5 * |expected|), without its overhead: the closed
+    # loop checks a few poses per scan.
+    if not (np.abs(m[3] - _LAST_ROW) <= _LAST_ROW_TOL).all():
         raise ValueError(f"{name}: last row must be [0, 0, 0, 1], got {m[3].tolist()}")
     r = m[:3, :3]
-    if not np.allclose(r.T @ r, np.eye(3), atol=1e-5) or np.linalg.det(r) < 0.0:
+    (a, b, c), (d, e, f), (g, h, i) = r.tolist()
+    det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
+    if not (np.abs(r.T @ r - _EYE3) <= _EYE3_TOL).all() or det < 0.0:
         raise ValueError(f"{name}: rotation part is not a rotation (R^T R != I or det < 0)")
     return m
+
+
+_LAST_ROW = np.array([0.0, 0.0, 0.0, 1.0])
+_LAST_ROW_TOL = 1e-9 + 1e-5 * _LAST_ROW
+_EYE3 = np.eye(3)
+_EYE3_TOL = 1e-5 + 1e-5 * _EYE3

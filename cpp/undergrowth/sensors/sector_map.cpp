@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 namespace undergrowth::sensors {
 namespace {
@@ -64,8 +65,29 @@ void Bounds(const SectorRegion& r, double* x0, double* x1, double* y0, double* y
         *x0 = r.x0, *x1 = r.x1, *y0 = r.y0, *y1 = r.y1;
         return;
     }
-    *x0 = r.origin_x - r.range, *x1 = r.origin_x + r.range;
-    *y0 = r.origin_y - r.range, *y1 = r.origin_y + r.range;
+    // The sector's own box: its apex, the two ends of its arc, and the arc's extreme points
+    // in x and y where the field of view holds them (a 180 degree front map spans half the
+    // disc's box).
+    *x0 = *x1 = r.origin_x;
+    *y0 = *y1 = r.origin_y;
+    auto take = [&](double a) {
+        const double x = r.origin_x + r.range * std::cos(a);
+        const double y = r.origin_y + r.range * std::sin(a);
+        *x0 = std::min(*x0, x), *x1 = std::max(*x1, x);
+        *y0 = std::min(*y0, y), *y1 = std::max(*y1, y);
+    };
+    const double lo = r.heading - 0.5 * r.fov;
+    take(lo);
+    take(lo + r.fov);
+    for (int k = -4; k <= 4; ++k) {  // every multiple of 90 degrees within [lo, lo + fov]
+        const double a = 0.5 * kPi * k;
+        for (double turn : {-2.0 * kPi, 0.0, 2.0 * kPi}) {
+            if (a + turn >= lo && a + turn <= lo + r.fov) take(a + turn);
+        }
+    }
+    // Rounding at the arc's ends must not cut off a field SectorOf keeps.
+    const double margin = 1e-6 * (1.0 + r.range);
+    *x0 -= margin, *x1 += margin, *y0 -= margin, *y1 += margin;
 }
 
 void Offer(SectorMap* m, int k, float distance, const memory::FieldSummary& f) {
@@ -195,17 +217,51 @@ void FillSectorMaps(const memory::GridMap& map, const Pose& world_T_vehicle,
     const int c1 = std::min(map.Size() - 1, static_cast<int>(std::floor((wx1 - o.x) / res)));
     const int r0 = std::max(0, static_cast<int>(std::floor((wy0 - o.y) / res)));
     const int r1 = std::min(map.Size() - 1, static_cast<int>(std::floor((wy1 - o.y) / res)));
+    // The cheap tests first: any object part, then inside a sector, and only then the field's
+    // summary (its objects' effective types), which costs the most.
+    // Per row, only the columns whose centres can lie inside the region's box turned into the
+    // world: the box's two slabs clip the row's line (a yawed box fills half its world-aligned
+    // bounding box), widened by a field for rounding; SectorOf decides on each field.
+    auto clip = [](double a, double b, double lo, double hi, double* t0, double* t1) {
+        // {t : lo <= a + b t <= hi} intersected into [t0, t1]
+        if (std::abs(b) < 1e-12) {
+            if (a < lo || a > hi) *t1 = -1e300;
+            return;
+        }
+        double u = (lo - a) / b;
+        double v = (hi - a) / b;
+        if (u > v) std::swap(u, v);
+        *t0 = std::max(*t0, u);
+        *t1 = std::min(*t1, v);
+    };
     for (int r = r0; r <= r1; ++r) {
-        for (int col = c0; col <= c1; ++col) {
+        const double wy = o.y + (r + 0.5) * res;
+        // The row's field centres: wx = o.x + (col + 0.5) res; in the vehicle frame
+        // vx = c (wx - tx) + s (wy - ty), vy = -s (wx - tx) + c (wy - ty).
+        const double ax = o.x + 0.5 * res - tx;
+        double t0 = c0;
+        double t1 = c1;
+        clip(c * ax + s * (wy - ty), c * res, bx0, bx1, &t0, &t1);
+        clip(-s * ax + c * (wy - ty), -s * res, by0, by1, &t0, &t1);
+        if (!(t1 >= t0)) continue;
+        const int first = std::max(c0, static_cast<int>(std::floor(t0)) - 1);
+        const int last = std::min(c1, static_cast<int>(std::ceil(t1)) + 1);
+        for (int col = first; col <= last; ++col) {
             const memory::Index idx{r, col};
-            if (!map.At(idx).Known()) continue;
-            const memory::FieldSummary f = map.Summary(idx);
-            if (f.type == Obstacle::kNone || f.type == Obstacle::kHarmlessOverhang) continue;
+            // Only a field with an object part can hold an obstacle (ground alone summarises
+            // to kNone).
+            const memory::Field& field = map.At(idx);
+            if (std::all_of(field.parts.begin(), field.parts.end(),
+                            [](const memory::ObjectPart& p) { return p.Empty(); })) {
+                continue;
+            }
             const Vec3 w = map.CentreOf(idx);
             const double vx = c * (w.x - tx) + s * (w.y - ty);
             const double vy = -s * (w.x - tx) + c * (w.y - ty);
             const int k = SectorOf(region, vx, vy);
             if (k < 0) continue;
+            const memory::FieldSummary f = map.Summary(idx);
+            if (f.type == Obstacle::kNone || f.type == Obstacle::kHarmlessOverhang) continue;
             const auto d = static_cast<float>(FootprintDistance(vehicle, vx, vy));
             Offer(all, k, d, f);
             if (IsCritical(f.type)) Offer(critical, k, d, f);

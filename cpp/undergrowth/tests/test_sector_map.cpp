@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "map_helpers.hpp"
 #include "undergrowth/sensors/sector_map.hpp"
@@ -113,6 +114,113 @@ TEST(SectorMap, RegionsTurnWithTheVehicle) {
     EXPECT_NEAR(nearest, 5.0, 0.15);
     const auto east = Fill(map, Pose{}, DefaultRegions(Config()));
     for (float d : Find(east, "front/critical").distance) EXPECT_TRUE(std::isinf(d));
+}
+
+// The reference the clipped scan must equal: every field of the map, tested on its own.
+int BruteSector(const SectorRegion& r, double x, double y) {
+    if (r.kind == SectorKind::kCartesian) {
+        if (x < r.x0 || x >= r.x1 || y < r.y0 || y >= r.y1) return -1;
+        const int i = std::min(r.nx - 1, static_cast<int>((x - r.x0) / (r.x1 - r.x0) * r.nx));
+        const int j = std::min(r.ny - 1, static_cast<int>((y - r.y0) / (r.y1 - r.y0) * r.ny));
+        return i * r.ny + j;
+    }
+    const double dx = x - r.origin_x;
+    const double dy = y - r.origin_y;
+    if (dx * dx + dy * dy > r.range * r.range) return -1;
+    double b = std::atan2(dy, dx) - r.heading;
+    while (b > kPi) b -= 2.0 * kPi;
+    while (b < -kPi) b += 2.0 * kPi;
+    b += 0.5 * r.fov;
+    if (b < 0.0 || b >= r.fov) return -1;
+    return std::min(r.Sectors() - 1, static_cast<int>(b / r.sector_width));
+}
+
+void BruteFill(const memory::GridMap& map, const Pose& pose, const SectorRegion& region,
+               SectorMap* all, SectorMap* critical) {
+    const auto n = static_cast<std::size_t>(region.Sectors());
+    for (SectorMap* m : {all, critical}) {
+        m->distance.assign(n, INFINITY);
+        m->rating.assign(n, 0.0F);
+        m->type.assign(n, 0);
+        m->count.assign(n, 0);
+    }
+    const double yaw = pose.Yaw();
+    const double c = std::cos(yaw), s = std::sin(yaw);
+    for (int r = 0; r < map.Size(); ++r) {
+        for (int col = 0; col < map.Size(); ++col) {
+            const memory::Index idx{r, col};
+            if (!map.At(idx).Known()) continue;
+            const memory::FieldSummary f = map.Summary(idx);
+            if (f.type == Obstacle::kNone || f.type == Obstacle::kHarmlessOverhang) continue;
+            const Vec3 w = map.CentreOf(idx);
+            const double vx = c * (w.x - pose.t[0]) + s * (w.y - pose.t[1]);
+            const double vy = -s * (w.x - pose.t[0]) + c * (w.y - pose.t[1]);
+            const int k = BruteSector(region, vx, vy);
+            if (k < 0) continue;
+            const auto d = static_cast<float>(FootprintDistance(VehicleParams{}, vx, vy));
+            for (SectorMap* m : {all, critical}) {
+                if (m == critical && !IsCritical(f.type)) continue;
+                const auto i = static_cast<std::size_t>(k);
+                ++m->count[i];
+                if (d < m->distance[i] || (d == m->distance[i] && f.rating > m->rating[i])) {
+                    m->distance[i] = d;
+                    m->rating[i] = f.rating;
+                    m->type[i] = static_cast<std::uint8_t>(f.type);
+                }
+            }
+        }
+    }
+}
+
+// Whatever the heading, the fields the sector maps visit (only those the region's box, turned
+// into the world, can hold) give exactly what testing every field of the map gives.
+TEST(SectorMap, VisitingTheRegionsFieldsOnlyEqualsTestingEveryField) {
+    memory::GridMap map{Config()};
+    map.Recentre(0.0, 0.0);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const Obstacle types[] = {Obstacle::kVegetation,     Obstacle::kTactile,
+                              Obstacle::kInsurmountable, Obstacle::kOverhanging,
+                              Obstacle::kNegative,       Obstacle::kStep};
+    FrameBuilder f;
+    for (int k = 0; k < 1500; ++k) {
+        f.Object(15.0 * u(rng), 15.0 * u(rng), 0.8 + 0.6 * u(rng), types[k % 6], k);
+        f.Ground(15.0 * u(rng), 15.0 * u(rng));  // fields of ground alone hold no obstacle
+    }
+    map.Insert(f.Frame());
+    std::vector<SectorRegion> regions = DefaultRegions(Config());
+    SectorRegion round = regions[0];  // a full circle about an offset apex
+    round.name = "round";
+    round.origin_x = -1.0;
+    round.origin_y = 0.5;
+    round.fov = 2.0 * kPi;
+    round.sector_width = 2.0 * kPi / 36.0;
+    round.range = 7.0;
+    regions.push_back(round);
+    SectorRegion back = regions[0];  // 270 degrees looking back-left
+    back.name = "back";
+    back.heading = 2.5;
+    back.fov = 1.5 * kPi;
+    back.sector_width = back.fov / 27.0;
+    regions.push_back(back);
+    int compared = 0;
+    for (int trial = 0; trial < 24; ++trial) {
+        const double yaw = trial < 8 ? trial * 0.25 * kPi : kPi * u(rng);  // axes, diagonals
+        const Pose pose = Pose::FromXyzRpy(2.0 * u(rng), 2.0 * u(rng), 0.0, 0.0, 0.0, yaw);
+        for (const SectorRegion& region : regions) {
+            SectorMap all, critical, want_all, want_critical;
+            FillSectorMaps(map, pose, VehicleParams{}, region, &all, &critical);
+            BruteFill(map, pose, region, &want_all, &want_critical);
+            EXPECT_EQ(all.count, want_all.count) << region.name << ", trial " << trial;
+            EXPECT_EQ(all.distance, want_all.distance) << region.name << ", trial " << trial;
+            EXPECT_EQ(all.rating, want_all.rating) << region.name << ", trial " << trial;
+            EXPECT_EQ(all.type, want_all.type) << region.name << ", trial " << trial;
+            EXPECT_EQ(critical.count, want_critical.count) << region.name << ", trial " << trial;
+            EXPECT_EQ(critical.distance, want_critical.distance) << region.name;
+            for (int n : want_all.count) compared += n;
+        }
+    }
+    EXPECT_GT(compared, 10000);  // the regions held many obstacle fields
 }
 
 }  // namespace

@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from undergrowth.control.vehicle import ControlParams
+from undergrowth.control.vehicle import ControlParams, clamp
 
 __all__ = [
     "BackOff",
@@ -403,11 +403,11 @@ class Behaviour(ABC):
         return self.stimulation(p)
 
     def evaluate(self, p: Perception, inhibition: float = 0.0) -> State:
-        s = float(np.clip(self.stimulation(p), 0.0, 1.0))
-        i = float(np.clip(inhibition, 0.0, 1.0))
+        s = clamp(self.stimulation(p), 0.0, 1.0)
+        i = clamp(inhibition, 0.0, 1.0)
         a = s * (1.0 - i)
         u = self.output(p) if a > 0.0 else Command()
-        return State(self.name, s, i, a, float(np.clip(self.target_rating(p), 0.0, 1.0)), u)
+        return State(self.name, s, i, a, clamp(self.target_rating(p), 0.0, 1.0), u)
 
 
 class FollowPath(Behaviour):
@@ -444,7 +444,7 @@ class SlowDown(Behaviour):
 
     def stimulation(self, p: Perception) -> float:
         d = self._nearest(p)
-        return float(np.clip((self.p.slow_distance - d) / (0.5 * self.p.slow_distance), 0, 1))
+        return clamp((self.p.slow_distance - d) / (0.5 * self.p.slow_distance), 0, 1)
 
     def output(self, p: Perception) -> Command:
         return Command(self.p.slow_speed, 0.0)
@@ -568,7 +568,7 @@ class EvadeCritical(Behaviour):
     def stimulation(self, p: Perception) -> float:
         d = self._blocked(p)
         lo = self.p.stop_margin
-        return float(np.clip((self.p.evade_distance - d) / (self.p.evade_distance - lo), 0, 1))
+        return clamp((self.p.evade_distance - d) / (self.p.evade_distance - lo), 0, 1)
 
     def best_bearing(self, p: Perception) -> tuple[float, float, bool]:
         """(curvature [1/m], crab [rad], squeezing) to steer for: the candidate (an arc to a
@@ -706,7 +706,7 @@ class BackOff(Behaviour):
         far = np.nonzero(d >= look)[0]
         x, y = behind[far[-1]] if len(far) else behind[int(np.argmax(d))]
         k = 2.0 * y / max(x * x + y * y, 1e-6)
-        return float(np.clip(k, -self.p.retrace_max_curvature, self.p.retrace_max_curvature))
+        return clamp(k, -self.p.retrace_max_curvature, self.p.retrace_max_curvature)
 
 
 def weighted_fusion(states: list[State]) -> tuple[float, Command]:

@@ -24,7 +24,13 @@ from undergrowth.config import Config
 from undergrowth.control.behaviours import Perception, Swept, Track, fence_points
 from undergrowth.control.network import Network
 from undergrowth.control.perception import make_perception
-from undergrowth.control.vehicle import ControlParams, Vehicle, VehicleState, control_config
+from undergrowth.control.vehicle import (
+    ControlParams,
+    Vehicle,
+    VehicleState,
+    clamp,
+    control_config,
+)
 
 __all__ = ["DriveResult", "PathSensor", "Router", "drive"]
 
@@ -108,7 +114,7 @@ class PathSensor:
         return float(self.cum[-1])
 
     def point(self, s: float) -> np.ndarray:
-        s = float(np.clip(s, 0.0, self.length))
+        s = clamp(s, 0.0, self.length)
         k = min(int(np.searchsorted(self.cum, s, side="right")) - 1, len(self.len) - 1)
         f = (s - self.cum[k]) / max(self.len[k], 1e-9)
         return self.w[k] + f * self.seg[k]

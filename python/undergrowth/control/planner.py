@@ -11,14 +11,15 @@ the path sensor; the planner never sees the world.
 The same planner checks that a random course can be driven at all (over the simulator's truth
 map), so ``sim-eval`` does not score systems on courses no one could finish.
 
-Planning (numpy, no dependency): cells are blocked within ``clearance`` [m] of a critical
-cell (the robot's half width and a margin: the robot's centre line may not pass closer);
-every other cell costs 1 per metre plus ``near_cost`` falling linearly to 0 over ``band`` [m]
-beyond the blocked zone (keep clear where there is room). The cost to come is a wavefront
-(Bellman-Ford sweeps over the 8-neighbourhood, vectorised) from the start; the route
-descends it from the reachable cell nearest the target. Unknown cells are free: the route is
-optimistic and the behaviours, which see the obstacles as they appear, keep the robot off
-them.
+Planning (numpy and the C++ core, no dependency): cells are blocked within ``clearance``
+[m] of a critical cell (the robot's half width and a margin: the robot's centre line may not
+pass closer); every other cell costs 1 per metre plus ``near_cost`` falling linearly to 0
+over ``band`` [m] beyond the blocked zone (keep clear where there is room). The cost to come
+is a wavefront from the start (Dijkstra over the 8-neighbourhood, in the C++ core: exactly
+the fixed point of sweeping the Bellman equation, which the planner did in numpy before, at
+a fraction of the cost); the route descends it from the reachable cell nearest the target.
+Unknown cells are free: the route is optimistic and the behaviours, which see the obstacles
+as they appear, keep the robot off them.
 """
 
 from __future__ import annotations
@@ -27,6 +28,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
+from undergrowth import _core
 
 __all__ = ["Grid", "distance_cells", "distance_to_polyline", "plan"]
 
@@ -80,8 +83,8 @@ class Grid:
     def cell(self, x: float, y: float) -> tuple[int, int]:
         """(row, column) of a world position, clipped into the grid."""
         ny, nx = self.critical.shape
-        r = int(np.clip(math.floor((y - self.y0) / self.resolution), 0, ny - 1))
-        c = int(np.clip(math.floor((x - self.x0) / self.resolution), 0, nx - 1))
+        r = min(max(math.floor((y - self.y0) / self.resolution), 0), ny - 1)
+        c = min(max(math.floor((x - self.x0) / self.resolution), 0), nx - 1)
         return r, c
 
     def center(self, rc: np.ndarray) -> np.ndarray:
@@ -91,34 +94,19 @@ class Grid:
                                 self.y0 + (rc[:, 0] + 0.5) * self.resolution])  # fmt: skip
 
 
-def _shift(a: np.ndarray, dr: int, dc: int, fill: float) -> np.ndarray:
-    """out[r, c] = a[r + dr, c + dc] (fill outside)."""
-    out = np.full_like(a, fill)
-    ny, nx = a.shape
-    rs, re = max(0, -dr), min(ny, ny - dr)
-    cs, ce = max(0, -dc), min(nx, nx - dc)
-    out[rs:re, cs:ce] = a[rs + dr : re + dr, cs + dc : ce + dc]
-    return out
-
-
-def _relax(d: np.ndarray, cost: np.ndarray, max_sweeps: int) -> np.ndarray:
-    """Cost to go: d[u] = min(d[u], d[v] + step(u, v) * cost[u]) over the 8 neighbours v,
-    swept until nothing changes (or max_sweeps)."""
-    for _ in range(max_sweeps):
-        best = d
-        for dr, dc, step in _STEPS:
-            best = np.minimum(best, _shift(d, dr, dc, np.inf) + step * cost)
-        if np.array_equal(best, d):
-            break
-        d = best
-    return d
+def _relax(d: np.ndarray, cost: np.ndarray) -> np.ndarray:
+    """Cost to come: d[u] = min(d[u], d[v] + step(u, v) * cost[u]) over the 8 neighbours v,
+    at its fixed point (the C++ core's Dijkstra; exactly what sweeping it until nothing changes
+    gives)."""
+    return _core.relax_wavefront(np.ascontiguousarray(d, dtype=np.float64),
+                                 np.ascontiguousarray(cost, dtype=np.float64))  # fmt: skip
 
 
 def distance_cells(critical: np.ndarray, limit: int) -> np.ndarray:
     """Chamfer distance [cells] of every cell to the nearest critical cell, up to limit
     (cells farther away get limit)."""
     d = np.where(critical, 0.0, float(limit))
-    return np.minimum(_relax(d, np.ones_like(d), limit + 1), float(limit))
+    return np.minimum(_relax(d, np.ones_like(d)), float(limit))
 
 
 def plan(
@@ -153,7 +141,7 @@ def plan(
         cost = np.where(blocked, 20.0 * res, cost)
     # cost to come from the start (one wavefront); the reachable cell nearest the target is
     # the goal, and the route descends the wavefront from it back to the start
-    come = _relax(_seed(blocked.shape, (sr, sc)), cost, 4 * max(blocked.shape))
+    come = _relax(_seed(blocked.shape, (sr, sc)), cost)
     ok = np.isfinite(come) & ~blocked
     ok = ok if ok.any() else np.isfinite(come)
     if not ok.any():

@@ -29,6 +29,13 @@ import numpy as np
 
 from undergrowth.config import Config
 
+
+def clamp(x: float, lo: float, hi: float) -> float:
+    """float(np.clip(x, lo, hi)) for one number (NaN stays NaN), without numpy's overhead: the
+    behaviours clamp a few dozen numbers per scan."""
+    return float(min(max(x, lo), hi))
+
+
 __all__ = ["ControlParams", "Vehicle", "VehicleState", "control_config", "wheelbase"]
 
 
@@ -194,15 +201,15 @@ class Vehicle:
     def wheel_angles(self, curvature: float, crab: float = 0.0) -> tuple[float, float]:
         """(df, dr) [rad] for a curvature [1/m] and crab angle [rad], within the steering limit
         (the curvature gives way first)."""
-        tb = math.tan(float(np.clip(crab, -self.max_steer, self.max_steer)))
+        tb = math.tan(clamp(crab, -self.max_steer, self.max_steer))
         room = max(0.0, math.tan(self.max_steer) - abs(tb))
-        half = float(np.clip(0.5 * curvature * self.L, -room, room))
+        half = clamp(0.5 * curvature * self.L, -room, room)
         return math.atan(tb + half), math.atan(tb - half)
 
     def command(self, speed: float, curvature: float, crab: float = 0.0) -> None:
         """Targets: longitudinal speed [m/s] (within +-vehicle.max_speed), curvature, crab."""
         v = self.config.vehicle.max_speed
-        self._u_target = float(np.clip(speed, -v, v))
+        self._u_target = clamp(speed, -v, v)
         self._df_target, self._dr_target = self.wheel_angles(curvature, crab)
 
     def emergency_stop(self) -> None:
@@ -221,8 +228,8 @@ class Vehicle:
         decel = p.emergency_decel if self.emergency else p.max_decel
         u = self._ramp(s.u, self._u_target, p.max_accel * dt, decel * dt)
         rate = math.radians(p.steer_rate_deg) * dt
-        df = s.df + float(np.clip(self._df_target - s.df, -rate, rate))
-        dr = s.dr + float(np.clip(self._dr_target - s.dr, -rate, rate))
+        df = s.df + clamp(self._df_target - s.df, -rate, rate)
+        dr = s.dr + clamp(self._dr_target - s.dr, -rate, rate)
         um = 0.5 * (s.u + u)  # speed over the step
         vy = um * math.tan(df)
         w = um * (math.tan(df) - math.tan(dr)) / self.L
@@ -246,7 +253,7 @@ class Vehicle:
         """True if the pose's pitch is within the climbing / descending limits for the
         direction of travel (config vehicle.climb_limit_deg, descent_limit_deg)."""
         v = self.config.vehicle
-        nose_up = math.asin(float(np.clip(pose[2, 0], -1.0, 1.0)))  # R[2, 0] = -sin(pitch)
+        nose_up = math.asin(clamp(pose[2, 0], -1.0, 1.0))  # R[2, 0] = -sin(pitch)
         climb = nose_up if forward else -nose_up
         return v.descent_limit_deg >= math.degrees(-climb) and math.degrees(climb) <= (
             v.climb_limit_deg
