@@ -185,8 +185,16 @@ def test_the_wavefront_equals_sweeping_until_nothing_changes(seed):
     for _ in range(int(rng.integers(1, 4))):  # one or more sources, with their own start costs
         d[rng.integers(ny), rng.integers(nx)] = float(rng.integers(0, 3))
     got = _core.relax_wavefront(d, cost)
-    assert np.array_equal(got, _sweep_reference(d, cost))  # bit for bit, inf where unreachable
+    want = _sweep_reference(d, cost)
+    assert np.array_equal(got, want)  # bit for bit, inf where unreachable
     assert np.array_equal(d[np.isfinite(d)], np.minimum(d, got)[np.isfinite(d)])  # d untouched
+    # stopped at a limit: exact below it, at least the limit elsewhere
+    limit = float(np.median(want[np.isfinite(want)]))
+    capped = _core.relax_wavefront(d, cost, limit)
+    below = want < limit
+    assert np.array_equal(capped[below], want[below])
+    assert np.all(capped[~below] >= limit)
+    assert np.array_equal(np.minimum(capped, limit), np.minimum(want, limit))
 
 
 def test_the_wavefront_names_bad_input():
@@ -203,3 +211,5 @@ def test_the_wavefront_names_bad_input():
         _core.relax_wavefront(d, np.full((3, 4), np.nan))
     with pytest.raises(ValueError, match="d: must be a number or"):
         _core.relax_wavefront(np.full((3, 4), -np.inf), np.ones((3, 4)))
+    with pytest.raises(ValueError, match="limit: must be a number or"):
+        _core.relax_wavefront(d, np.ones((3, 4)), np.nan)

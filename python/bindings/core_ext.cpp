@@ -447,7 +447,7 @@ ug::sensors::SectorRegion RegionFromDict(const nb::dict& d) {
 
 using Grid2 = nb::ndarray<const double, nb::ndim<2>, nb::c_contig, nb::device::cpu>;
 
-nb::ndarray<nb::numpy, double> RelaxWavefront(const Grid2& d, const Grid2& cost) {
+nb::ndarray<nb::numpy, double> RelaxWavefront(const Grid2& d, const Grid2& cost, double limit) {
     if (d.shape(0) != cost.shape(0) || d.shape(1) != cost.shape(1)) {
         throw std::invalid_argument("cost: expected the shape of d (" + std::to_string(d.shape(0)) +
                                     ", " + std::to_string(d.shape(1)) + "), got (" +
@@ -460,7 +460,7 @@ nb::ndarray<nb::numpy, double> RelaxWavefront(const Grid2& d, const Grid2& cost)
     std::string error;
     {
         nb::gil_scoped_release release;
-        error = ug::plan::RelaxWavefront(out.data(), cost.data(), rows, cols);
+        error = ug::plan::RelaxWavefront(out.data(), cost.data(), rows, cols, limit);
     }
     if (!error.empty()) throw std::invalid_argument(error);
     return ToNumpy(std::move(out), {rows, cols});
@@ -491,9 +491,10 @@ NB_MODULE(_core, m) {
         .value("NEGATIVE", ug::Obstacle::kNegative)
         .value("STEP", ug::Obstacle::kStep);
 
-    m.def("relax_wavefront", &RelaxWavefront, "d"_a, "cost"_a,
+    m.def("relax_wavefront", &RelaxWavefront, "d"_a, "cost"_a, "limit"_a = HUGE_VAL,
           "Cost to come over an 8-connected grid from the cells with finite d (Dijkstra): "
-          "d[u] = min(d[u], d[v] + step * cost[u]), step 1 or sqrt(2); a new array");
+          "d[u] = min(d[u], d[v] + step * cost[u]), step 1 or sqrt(2); a new array. With a "
+          "finite limit it stops there: exact below limit, at least limit elsewhere");
 
     nb::class_<ug::Config>(m, "CoreConfig", "The C++ configuration (all sections)")
         .def(nb::init<>())

@@ -10,7 +10,9 @@
 
 namespace undergrowth::plan {
 
-std::string RelaxWavefront(double* d, const double* cost, std::size_t rows, std::size_t cols) {
+std::string RelaxWavefront(double* d, const double* cost, std::size_t rows, std::size_t cols,
+                           double limit) {
+    if (std::isnan(limit)) return "limit: must be a number or +inf, got nan";
     const std::size_t n = rows * cols;
     for (std::size_t k = 0; k < n; ++k) {
         if (std::isnan(cost[k]) || cost[k] < 0.0) {
@@ -39,6 +41,8 @@ std::string RelaxWavefront(double* d, const double* cost, std::size_t rows, std:
         const auto [dv, v] = open.top();
         open.pop();
         if (dv > d[v]) continue;  // stale: v was reached cheaper since
+        // Every cell below the limit is final: what is left in the queue costs at least dv.
+        if (dv >= limit) break;
         const auto r = static_cast<std::ptrdiff_t>(v / cols);
         const auto c = static_cast<std::ptrdiff_t>(v % cols);
         for (std::ptrdiff_t dr = -1; dr <= 1; ++dr) {

@@ -1,6 +1,7 @@
 // Cost-to-come wavefront over a grid, for the navigation layer's route planner.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <string>
 
@@ -16,8 +17,13 @@ namespace undergrowth::plan {
 /// left-to-right sum over all paths), in O(N log N) instead of O(N) per sweep times the
 /// grid's diameter.
 ///
+/// With a finite `limit` the wavefront stops once it reaches that cost: every cell whose
+/// result is below limit gets exactly that result, every other cell a value of at least limit
+/// (what min(result, limit) needs, as for a distance capped at a band's width).
+///
 /// Returns an empty string, or what is wrong with the input (a cost that is negative or NaN,
-/// a d that is NaN or -inf), in which case d is left unchanged.
-std::string RelaxWavefront(double* d, const double* cost, std::size_t rows, std::size_t cols);
+/// a d that is NaN or -inf, a NaN limit), in which case d is left unchanged.
+std::string RelaxWavefront(double* d, const double* cost, std::size_t rows, std::size_t cols,
+                           double limit = HUGE_VAL);
 
 }  // namespace undergrowth::plan

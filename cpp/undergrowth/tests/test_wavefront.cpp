@@ -59,6 +59,16 @@ TEST(Wavefront, SourcesKeepTheirOwnStartCostAndUnreachableCellsStayInfinite) {
     EXPECT_EQ(d[5], 0.5);
 }
 
+TEST(Wavefront, ALimitStopsTheWavefrontWithTheCellsBelowItExact) {
+    std::vector<double> d(1 * 10, kInf);
+    std::vector<double> cost(10, 1.0);
+    d[0] = 0.0;
+    ASSERT_EQ(plan::RelaxWavefront(d.data(), cost.data(), 1, 10, 3.5), "");
+    for (int k = 0; k <= 3; ++k) EXPECT_EQ(d[k], k);    // below the limit: exact
+    for (int k = 4; k < 10; ++k) EXPECT_GE(d[k], 3.5);  // beyond: at least the limit
+    EXPECT_EQ(d[9], kInf);                              // never reached
+}
+
 TEST(Wavefront, BadInputIsNamedAndLeavesDUnchanged) {
     std::vector<double> d = {0.0, kInf, kInf, kInf};
     std::vector<double> cost = {1.0, 1.0, std::nan(""), 1.0};
@@ -72,6 +82,9 @@ TEST(Wavefront, BadInputIsNamedAndLeavesDUnchanged) {
     cost[2] = 1.0;
     d[3] = -kInf;
     EXPECT_NE(plan::RelaxWavefront(d.data(), cost.data(), 2, 2).find("d: must be"),
+              std::string::npos);
+    d[3] = kInf;
+    EXPECT_NE(plan::RelaxWavefront(d.data(), cost.data(), 2, 2, std::nan("")).find("limit"),
               std::string::npos);
     EXPECT_EQ(plan::RelaxWavefront(nullptr, nullptr, 0, 0), "");  // an empty grid
 }

@@ -94,19 +94,21 @@ class Grid:
                                 self.y0 + (rc[:, 0] + 0.5) * self.resolution])  # fmt: skip
 
 
-def _relax(d: np.ndarray, cost: np.ndarray) -> np.ndarray:
+def _relax(d: np.ndarray, cost: np.ndarray, limit: float = math.inf) -> np.ndarray:
     """Cost to come: d[u] = min(d[u], d[v] + step(u, v) * cost[u]) over the 8 neighbours v,
     at its fixed point (the C++ core's Dijkstra; exactly what sweeping it until nothing changes
-    gives)."""
+    gives); with a finite limit exact below it and at least limit elsewhere."""
     return _core.relax_wavefront(np.ascontiguousarray(d, dtype=np.float64),
-                                 np.ascontiguousarray(cost, dtype=np.float64))  # fmt: skip
+                                 np.ascontiguousarray(cost, dtype=np.float64), limit)  # fmt: skip
 
 
 def distance_cells(critical: np.ndarray, limit: int) -> np.ndarray:
     """Chamfer distance [cells] of every cell to the nearest critical cell, up to limit
     (cells farther away get limit)."""
-    d = np.where(critical, 0.0, float(limit))
-    return np.minimum(_relax(d, np.ones_like(d)), float(limit))
+    # From the critical cells alone, stopped at the limit: min(., limit) makes it what a start
+    # of `limit` everywhere else gives.
+    d = np.where(critical, 0.0, np.inf)
+    return np.minimum(_relax(d, np.ones_like(d), float(limit)), float(limit))
 
 
 def plan(
