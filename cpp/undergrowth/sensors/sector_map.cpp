@@ -16,22 +16,6 @@ double WrapAngle(double a) {
     return a;
 }
 
-// Sector of the vehicle-frame point (x, y) in the region, or -1.
-int SectorOf(const SectorRegion& r, double x, double y) {
-    if (r.kind == SectorKind::kCartesian) {
-        if (x < r.x0 || x >= r.x1 || y < r.y0 || y >= r.y1) return -1;
-        const int i = std::min(r.nx - 1, static_cast<int>((x - r.x0) / (r.x1 - r.x0) * r.nx));
-        const int j = std::min(r.ny - 1, static_cast<int>((y - r.y0) / (r.y1 - r.y0) * r.ny));
-        return i * r.ny + j;
-    }
-    const double dx = x - r.origin_x;
-    const double dy = y - r.origin_y;
-    if (dx * dx + dy * dy > r.range * r.range) return -1;
-    const double b = WrapAngle(std::atan2(dy, dx) - r.heading) + 0.5 * r.fov;
-    if (b < 0.0 || b >= r.fov) return -1;
-    return std::min(r.Sectors() - 1, static_cast<int>(b / r.sector_width));
-}
-
 void Prepare(const SectorRegion& r, bool critical, SectorMap* m) {
     const auto n = static_cast<std::size_t>(r.Sectors());
     m->name = critical ? r.name + "/critical" : r.name;
@@ -183,6 +167,21 @@ std::vector<SectorRegion> DefaultRegions(const Config& c) {
     rear.ny = s.rear_lanes;
     out.push_back(rear);
     return out;
+}
+
+int SectorOf(const SectorRegion& r, double x, double y) {
+    if (r.kind == SectorKind::kCartesian) {
+        if (x < r.x0 || x >= r.x1 || y < r.y0 || y >= r.y1) return -1;
+        const int i = std::min(r.nx - 1, static_cast<int>((x - r.x0) / (r.x1 - r.x0) * r.nx));
+        const int j = std::min(r.ny - 1, static_cast<int>((y - r.y0) / (r.y1 - r.y0) * r.ny));
+        return i * r.ny + j;
+    }
+    const double dx = x - r.origin_x;
+    const double dy = y - r.origin_y;
+    if (dx * dx + dy * dy > r.range * r.range) return -1;
+    const double b = WrapAngle(std::atan2(dy, dx) - r.heading) + 0.5 * r.fov;
+    if (b < 0.0 || b >= r.fov) return -1;
+    return std::min(r.Sectors() - 1, static_cast<int>(b / r.sector_width));
 }
 
 double FootprintDistance(const VehicleParams& v, double x, double y) {

@@ -65,6 +65,11 @@ struct SectorMap {
 /// [m] distance of the vehicle-frame point (x, y) from the footprint (0 inside).
 double FootprintDistance(const VehicleParams& v, double x, double y);
 
+/// The sector of `region` that holds the vehicle-frame point (x, y) [m], or -1 outside it:
+/// polar sectors by bearing from the apex within the range, Cartesian cells row-major (x
+/// index times ny plus y index) over [x0, x1) x [y0, y1).
+int SectorOf(const SectorRegion& region, double x, double y);
+
 /// Fills `all` (every obstacle but harmless overhangs) and `critical` (critical ones only) for
 /// `region` from the map, with the vehicle at world_T_vehicle (only its heading and position
 /// matter: the map is 2D).

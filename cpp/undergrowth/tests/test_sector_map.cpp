@@ -117,24 +117,6 @@ TEST(SectorMap, RegionsTurnWithTheVehicle) {
 }
 
 // The reference the clipped scan must equal: every field of the map, tested on its own.
-int BruteSector(const SectorRegion& r, double x, double y) {
-    if (r.kind == SectorKind::kCartesian) {
-        if (x < r.x0 || x >= r.x1 || y < r.y0 || y >= r.y1) return -1;
-        const int i = std::min(r.nx - 1, static_cast<int>((x - r.x0) / (r.x1 - r.x0) * r.nx));
-        const int j = std::min(r.ny - 1, static_cast<int>((y - r.y0) / (r.y1 - r.y0) * r.ny));
-        return i * r.ny + j;
-    }
-    const double dx = x - r.origin_x;
-    const double dy = y - r.origin_y;
-    if (dx * dx + dy * dy > r.range * r.range) return -1;
-    double b = std::atan2(dy, dx) - r.heading;
-    while (b > kPi) b -= 2.0 * kPi;
-    while (b < -kPi) b += 2.0 * kPi;
-    b += 0.5 * r.fov;
-    if (b < 0.0 || b >= r.fov) return -1;
-    return std::min(r.Sectors() - 1, static_cast<int>(b / r.sector_width));
-}
-
 void BruteFill(const memory::GridMap& map, const Pose& pose, const SectorRegion& region,
                SectorMap* all, SectorMap* critical) {
     const auto n = static_cast<std::size_t>(region.Sectors());
@@ -155,7 +137,7 @@ void BruteFill(const memory::GridMap& map, const Pose& pose, const SectorRegion&
             const Vec3 w = map.CentreOf(idx);
             const double vx = c * (w.x - pose.t[0]) + s * (w.y - pose.t[1]);
             const double vy = -s * (w.x - pose.t[0]) + c * (w.y - pose.t[1]);
-            const int k = BruteSector(region, vx, vy);
+            const int k = SectorOf(region, vx, vy);
             if (k < 0) continue;
             const auto d = static_cast<float>(FootprintDistance(VehicleParams{}, vx, vy));
             for (SectorMap* m : {all, critical}) {
