@@ -216,8 +216,6 @@ void FillSectorMaps(const memory::GridMap& map, const Pose& world_T_vehicle,
     const int c1 = std::min(map.Size() - 1, static_cast<int>(std::floor((wx1 - o.x) / res)));
     const int r0 = std::max(0, static_cast<int>(std::floor((wy0 - o.y) / res)));
     const int r1 = std::min(map.Size() - 1, static_cast<int>(std::floor((wy1 - o.y) / res)));
-    // The cheap tests first: any object part, then inside a sector, and only then the field's
-    // summary (its objects' effective types), which costs the most.
     // Per row, only the columns whose centres can lie inside the region's box turned into the
     // world: the box's two slabs clip the row's line (a yawed box fills half its world-aligned
     // bounding box), widened by a field for rounding; SectorOf decides on each field.
@@ -246,9 +244,10 @@ void FillSectorMaps(const memory::GridMap& map, const Pose& world_T_vehicle,
         const int first = std::max(c0, static_cast<int>(std::floor(t0)) - 1);
         const int last = std::min(c1, static_cast<int>(std::ceil(t1)) + 1);
         for (int col = first; col <= last; ++col) {
+            // The cheap tests first: any object part (ground alone summarises to kNone), then
+            // inside a sector, and only then the field's summary (its objects' effective
+            // types), which costs the most.
             const memory::Index idx{r, col};
-            // Only a field with an object part can hold an obstacle (ground alone summarises
-            // to kNone).
             const memory::Field& field = map.At(idx);
             if (std::all_of(field.parts.begin(), field.parts.end(),
                             [](const memory::ObjectPart& p) { return p.Empty(); })) {
