@@ -1,7 +1,6 @@
 #include "undergrowth/plan/wavefront.hpp"
 
 #include <cmath>
-#include <cstdint>
 #include <functional>
 #include <queue>
 #include <sstream>

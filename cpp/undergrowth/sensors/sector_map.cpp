@@ -60,14 +60,14 @@ void Bounds(const SectorRegion& r, double* x0, double* x1, double* y0, double* y
         *x0 = std::min(*x0, x), *x1 = std::max(*x1, x);
         *y0 = std::min(*y0, y), *y1 = std::max(*y1, y);
     };
-    const double lo = r.heading - 0.5 * r.fov;
+    // The arc runs over [lo, lo + fov] with lo wrapped into [-pi, pi] (a heading may be given
+    // turns away) and fov at most 2 pi: within [-pi, 3 pi].
+    const double lo = WrapAngle(r.heading - 0.5 * r.fov);
     take(lo);
     take(lo + r.fov);
-    for (int k = -4; k <= 4; ++k) {  // every multiple of 90 degrees within [lo, lo + fov]
+    for (int k = -2; k <= 6; ++k) {  // every multiple of 90 degrees on the arc
         const double a = 0.5 * kPi * k;
-        for (double turn : {-2.0 * kPi, 0.0, 2.0 * kPi}) {
-            if (a + turn >= lo && a + turn <= lo + r.fov) take(a + turn);
-        }
+        if (a >= lo && a <= lo + r.fov) take(a);
     }
     // Rounding at the arc's ends must not cut off a field SectorOf keeps.
     const double margin = 1e-6 * (1.0 + r.range);

@@ -185,6 +185,10 @@ TEST(SectorMap, VisitingTheRegionsFieldsOnlyEqualsTestingEveryField) {
     back.fov = 1.5 * kPi;
     back.sector_width = back.fov / 27.0;
     regions.push_back(back);
+    SectorRegion turned = back;  // the same, its heading given two turns further
+    turned.name = "turned";
+    turned.heading = back.heading + 4.0 * kPi;
+    regions.push_back(turned);
     int compared = 0;
     for (int trial = 0; trial < 24; ++trial) {
         const double yaw = trial < 8 ? trial * 0.25 * kPi : kPi * u(rng);  // axes, diagonals

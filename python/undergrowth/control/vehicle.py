@@ -29,14 +29,13 @@ import numpy as np
 
 from undergrowth.config import Config
 
+__all__ = ["ControlParams", "Vehicle", "VehicleState", "control_config", "wheelbase"]
+
 
 def clamp(x: float, lo: float, hi: float) -> float:
     """float(np.clip(x, lo, hi)) for one number (NaN stays NaN), without numpy's overhead: the
     behaviours clamp a few dozen numbers per scan."""
     return float(min(max(x, lo), hi))
-
-
-__all__ = ["ControlParams", "Vehicle", "VehicleState", "control_config", "wheelbase"]
 
 
 @dataclass
