@@ -65,6 +65,9 @@ struct ObjectPart {
     std::uint16_t critical = 0;
     Obstacle type = Obstacle::kNone;
     bool marked = false;  ///< a critical obstacle the bumper found (GridMap::MarkCritical)
+    /// NEGATIVE slot: returns of level, unflagged ground the scans have put into the field since
+    /// the last evidence of a hole there (GridMap::RefuteNegative)
+    std::uint8_t refuting = 0;
 
     bool Empty() const { return object < 0; }
 };
@@ -253,6 +256,7 @@ private:
     // Whether an OVERHANGING part starts within a voxel of the top of the field's
     // ground-contact structure (then it is that structure's upper part).
     bool RestsOnContact(const Field& f, const ObjectPart& overhang) const;
+    bool LevelAround(Index idx) const;
 
     Config config_;
     int n_ = 200;

@@ -12,11 +12,12 @@
 // statistics together (see Summary), so a bush that beams keep passing turns from TACTILE to
 // VEGETATION as the passes accumulate, and a "grass" that never lets a beam through turns
 // TACTILE. One exception to the union: a NEGATIVE part stands for a floor nobody saw, so it is
-// refuted, and cleared, by a later scan that puts at least three returns of unflagged ground
-// into the field and none of a negative obstacle, at a height no lower than half the wheels'
-// step below the highest ground known within a metre, allowing for that ground's slope
-// (RefuteNegative). Grass shadows and the far side of a crest seen from afar thus vanish once
-// the robot sees them; the floor of a real ditch lies deeper, and its returns are flagged.
+// refuted, and cleared, once the scans since it was last seen have put three returns of
+// unflagged ground into the field, each scan's at a height no lower than half the wheels' step
+// below the highest ground known within a metre, allowing for that ground's slope
+// (RefuteNegative). A scan that flags the field again, or sees ground lower than that there,
+// starts the count over. Grass shadows and the far side of a crest seen from afar thus vanish
+// once the robot sees them; the floor of a real ditch lies deeper, and its returns are flagged.
 //
 // A scan's ground that floats: seen from afar, the surface search can climb onto the underside
 // of a canopy over tall grass, and the canopy's returns come out as GROUND 2-3 m over the real
@@ -216,10 +217,12 @@ void GridMap::UpdateParts(Index idx, std::size_t s, const Cell& cell, double sta
 void GridMap::RefuteNegative(Index idx, std::size_t s, const Cell& cell) {
     constexpr int kMinGround = 3;
     ObjectPart& part = fields_[s].parts[static_cast<int>(Slot::kNegative)];
-    if (part.Empty() || cell.ground < kMinGround || cell.floating ||
-        cell.parts[static_cast<int>(Slot::kNegative)].count > 0) {
+    if (part.Empty()) return;
+    if (cell.parts[static_cast<int>(Slot::kNegative)].count > 0) {
+        part.refuting = 0;  // the hole seen again: start over
         return;
     }
+    if (cell.ground == 0 || cell.floating) return;
     const float z = static_cast<float>(cell.z / cell.ground);
     const double max_step = config_.vehicle.max_step;
     float highest = -std::numeric_limits<float>::infinity();
@@ -231,9 +234,16 @@ void GridMap::RefuteNegative(Index idx, std::size_t s, const Cell& cell) {
         highest = std::max(highest, g.elevation - fall * d);
     });
     if (std::isfinite(highest) && z < highest - 0.5F * static_cast<float>(max_step)) {
-        return;  // a floor below what the wheels step down to: the hole is real
+        part.refuting = 0;  // a floor below what the wheels step down to: the hole is real
+        return;
     }
-    part = ObjectPart{};
+    // Sums over scans: seen from afar, a panned scan puts one return into a field, not three.
+    const int seen = part.refuting + cell.ground;
+    if (seen >= kMinGround) {
+        part = ObjectPart{};
+    } else {
+        part.refuting = static_cast<std::uint8_t>(seen);
+    }
 }
 
 // Neighbouring fields of different scans are grouped if their obstacle characteristics agree:

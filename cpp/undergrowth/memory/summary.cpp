@@ -19,9 +19,11 @@
 // than map.critical_share were judged critical by their scans, reads as TACTILE (and then
 // flexible or solid by the rule above). A part's type is the most severe seen, and one scan in
 // twenty that chains a bush to the canopy above it (the tree rule) would otherwise make it
-// critical for good. A trunk's field holds mostly trunk returns. STEP parts are exempt: a
-// ledge's face gives few returns against the grass on it. Obstacles the bumper found
-// (MarkCritical) stay critical.
+// critical for good. A trunk's field holds mostly trunk returns. STEP parts are exempt from
+// this share (a ledge's face gives few returns against the grass on it); instead a STEP part
+// reads as TACTILE where the ground around it, as the map knows it, does not step
+// (LevelAround): a grass front or a rock's face that a scan from afar called a rise. Obstacles
+// the bumper found (MarkCritical) stay critical.
 //
 // An OVERHANGING part whose bottom lies no more than one voxel above the top of the field's
 // ground-contact structure (its vegetation or TACTILE part) overhangs nothing: it is the upper
@@ -81,6 +83,28 @@ bool GridMap::RestsOnContact(const Field& f, const ObjectPart& overhang) const {
     return Bottom(f, overhang) <= top + static_cast<float>(vsize_);
 }
 
+// True when the ground of the field and of every field within 0.4 m is known, and every ground
+// known within a metre lies within the wheels' step of the field's, allowing for that ground's
+// slope over the distance: the terrain itself does not step here. (Unseen ground next to it
+// may be the floor of a ditch whose far wall this is.)
+bool GridMap::LevelAround(Index idx) const {
+    const float z = fields_[Storage(idx)].ground.elevation;
+    if (!std::isfinite(z)) return false;
+    const auto step = static_cast<float>(config_.vehicle.max_step);
+    const float close = 0.4F + 1e-3F;
+    bool level = true;
+    ForFieldsWithinAMetre(idx, [&](std::size_t nb, float d) {
+        const GroundInfo& g = fields_[nb].ground;
+        if (!std::isfinite(g.elevation)) {
+            if (d <= close * 1.4143F) level = false;
+            return;
+        }
+        const float fall = std::isfinite(g.slope) ? std::abs(std::tan(g.slope)) : 0.0F;
+        if (std::abs(g.elevation - z) > step + fall * d) level = false;
+    });
+    return level;
+}
+
 float GridMap::Vegetation(const Field& f, int slot, std::size_t s, float* permeability) const {
     const ObjectPart& part = f.parts[slot];
     // Clamped in double before the casts: a part's heights come from the caller's data.
@@ -115,6 +139,12 @@ Obstacle GridMap::EffectiveType(Index idx, int slot, float* vegetation, float* p
         type == Obstacle::kInsurmountable &&
         static_cast<double>(part.critical) <
             config_.map.critical_share * static_cast<double>(part.hits)) {
+        type = Obstacle::kTactile;
+    }
+    // A STEP over ground that does not step (a grass front or a rock's face seen from afar, the
+    // ground around it since seen level) is structure to be tested.
+    if (slot == static_cast<int>(Slot::kSolid) && !part.marked && type == Obstacle::kStep &&
+        LevelAround(idx)) {
         type = Obstacle::kTactile;
     }
     if (type == Obstacle::kOverhanging && RestsOnContact(fields_[s], part)) type = Obstacle::kNone;

@@ -161,6 +161,96 @@ TEST(GridMap, AFloorDeeperThanHalfAStepKeepsTheNegativeVerdict) {
     EXPECT_FALSE(PartAt(m, 3.1, 0.1, Slot::kNegative).Empty());
 }
 
+// Seen from afar, a panned scan puts one return into a field: the returns of several scans add up.
+TEST(GridMap, LevelGroundOfSeveralScansAddsUpToRefuteANegativeVerdict) {
+    GridMap m = MapWithUnseenFloor();
+    for (int scan = 0; scan < 2; ++scan) {
+        FrameBuilder one;
+        one.Ground(3.1, 0.1);
+        m.Insert(one.Frame());
+        EXPECT_FALSE(PartAt(m, 3.1, 0.1, Slot::kNegative).Empty()) << "after scan " << scan;
+    }
+    FrameBuilder third;
+    third.Ground(3.1, 0.1);
+    m.Insert(third.Frame());
+    EXPECT_TRUE(PartAt(m, 3.1, 0.1, Slot::kNegative).Empty());
+}
+
+TEST(GridMap, TheHoleSeenAgainOrItsFloorStartTheRefutationOver) {
+    for (const bool flag : {true, false}) {
+        GridMap m = MapWithUnseenFloor();
+        for (int scan = 0; scan < 2; ++scan) {
+            FrameBuilder one;
+            one.Ground(3.1, 0.1);
+            m.Insert(one.Frame());
+        }
+        FrameBuilder again;  // the hole flagged again, or a return on its floor 0.3 m down
+        if (flag) {
+            again.Add(3.1, 0.1, 0.0, PointClass::kGround, Obstacle::kNegative, 0, 0.0);
+        } else {
+            again.Ground(3.1, 0.1, -0.3);
+        }
+        m.Insert(again.Frame());
+        for (int scan = 0; scan < 2; ++scan) {
+            FrameBuilder one;
+            one.Ground(3.1, 0.1);
+            m.Insert(one.Frame());
+            EXPECT_FALSE(PartAt(m, 3.1, 0.1, Slot::kNegative).Empty())
+                << (flag ? "flagged" : "floor") << ", then scan " << scan;
+        }
+        FrameBuilder third;
+        third.Ground(3.1, 0.1);
+        m.Insert(third.Frame());
+        EXPECT_TRUE(PartAt(m, 3.1, 0.1, Slot::kNegative).Empty()) << (flag ? "flagged" : "floor");
+    }
+}
+
+// A STEP part at (3.1, 0.1) over ground seen in every field within a metre at height z(x, y)
+// with slope `slope` [rad], except where `seen` says no.
+template <class Height, class Seen>
+GridMap MapWithStep(Height z, Seen seen, double slope = 0.0) {
+    GridMap m{Config()};
+    m.Recentre(0.0, 0.0);
+    FrameBuilder f;
+    for (int i = -5; i <= 5; ++i) {
+        for (int j = -5; j <= 5; ++j) {
+            const double x = 3.1 + 0.2 * i;
+            const double y = 0.1 + 0.2 * j;
+            if (!seen(x, y)) continue;
+            f.Ground(x, y, z(x, y));
+            f.slope.back() = static_cast<float>(slope);
+        }
+    }
+    f.Object(3.1, 0.1, 0.4, Obstacle::kStep, 0, z(3.1, 0.1));
+    m.Insert(f.Frame());
+    return m;
+}
+
+TEST(GridMapStep, AStepOverLevelGroundIsStructureToBeTested) {
+    const auto level = [](double, double) { return 0.0; };
+    const auto all = [](double, double) { return true; };
+    const FieldSummary f = SummaryAt(MapWithStep(level, all), 3.1, 0.1);
+    EXPECT_TRUE(f.type == Obstacle::kTactile || f.type == Obstacle::kVegetation)
+        << static_cast<int>(f.type);
+    EXPECT_LT(f.rating, 1.0F);
+    // On a 20 degree slope the ground within a metre rises 0.36 m: still level, by its slope.
+    const double t = std::tan(20.0 * M_PI / 180.0);
+    const auto hill = [t](double x, double) { return t * x; };
+    EXPECT_NE(SummaryAt(MapWithStep(hill, all, 20.0 * M_PI / 180.0), 3.1, 0.1).type,
+              Obstacle::kStep);
+    // The same rise on ground said to be flat is a step.
+    EXPECT_EQ(SummaryAt(MapWithStep(hill, all, 0.0), 3.1, 0.1).type, Obstacle::kStep);
+}
+
+TEST(GridMapStep, AStepStaysWhereTheGroundStepsOrIsUnseenBesideIt) {
+    const auto all = [](double, double) { return true; };
+    const auto ledge = [](double x, double) { return x > 3.3 ? 0.5 : 0.0; };  // 0.3 m away
+    EXPECT_EQ(SummaryAt(MapWithStep(ledge, all), 3.1, 0.1).type, Obstacle::kStep);
+    const auto level = [](double, double) { return 0.0; };
+    const auto ditch = [](double x, double) { return x > 2.9 || x < 2.5; };  // its floor unseen
+    EXPECT_EQ(SummaryAt(MapWithStep(level, ditch), 3.1, 0.1).type, Obstacle::kStep);
+}
+
 TEST(GridMapGrouping, FieldsOfOneClusterOfOneScanAreOneObject) {
     GridMap m{Config()};
     m.Recentre(0.5, 0.5);
