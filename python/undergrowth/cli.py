@@ -342,6 +342,38 @@ def demo(
     )
 
 
+def _map_eval(courses: int, seed: int, sensor: str, json_out: Path | None, workers: int,
+              systems: str, param: list[str]) -> None:  # fmt: skip
+    """sim-eval --open-loop: our map along the courses' trails."""
+    import json
+    import os
+
+    from undergrowth.config import atomic_write_text
+    from undergrowth.control.evaluate import map_eval
+
+    if param:
+        _fail("--open-loop: no behaviours drive, so --param does not apply")
+    if systems not in ("ours", "ours,naive,ground_only"):
+        _fail("--open-loop scores our map only; leave --systems out or give 'ours'")
+    try:
+        rep = map_eval(courses, seed, sensor, workers or os.cpu_count() or 1)
+    except ValueError as e:
+        _fail(str(e))
+    r = rep["summary"]
+    table = Table(title=f"undergrowth sim-eval --open-loop: {courses} trails, seed {seed}, "
+                        f"{sensor}")  # fmt: skip
+    for col in ("courses", "snapshots", "false critical [field-s]", "by type",
+                "found truth-critical [cell-s]"):  # fmt: skip
+        table.add_column(col, justify="right")
+    kinds = ", ".join(f"{k.lower()} {v}" for k, v in r["false_by_type"].items()) or "-"
+    rate = "-" if r["found_rate"] is None else f"{100 * r['found_rate']:.1f} %"
+    table.add_row(str(r["courses"]), str(r["snapshots"]), str(r["false"]), kinds,
+                  f"{r['found']} of {r['truth']} ({rate})")  # fmt: skip
+    console.print(table)
+    if json_out is not None:
+        atomic_write_text(json_out, json.dumps(rep, indent=2) + "\n")
+
+
 @app.command("sim-eval")
 def sim_eval_command(
     courses: int = typer.Option(20, "--courses", "-n", help="Random courses to drive."),
@@ -358,6 +390,13 @@ def sim_eval_command(
         help="NAME=VALUE: a control.ControlParams field, e.g. replan_period=1 (the route); "
         "repeatable.",
     ),  # fmt: skip
+    open_loop: bool = typer.Option(
+        False,
+        "--open-loop",
+        help="Score our map along each course's trail instead, driven open loop at 1 m/s: "
+        "false critical field-seconds near the trail and found truth-critical cell-seconds "
+        "ahead (control.map_scores).",
+    ),  # fmt: skip
 ) -> None:
     """Closed-loop drives over random courses of mixed difficulty: our system against a naive
     height-threshold grid and a ground-only map, all driven by the same behaviours (add
@@ -368,6 +407,9 @@ def sim_eval_command(
     from undergrowth.config import atomic_write_text
     from undergrowth.control.evaluate import sim_eval
 
+    if open_loop:
+        _map_eval(courses, seed, sensor, json_out, workers, systems, param)
+        return
     names = tuple(s.strip() for s in systems.split(",") if s.strip())
     overrides = {}
     for item in param:

@@ -21,7 +21,15 @@ import numpy as np
 from undergrowth.control.perception import SYSTEMS
 from undergrowth.parallel import map_tasks
 
-__all__ = ["control_params", "courses_of", "run_course", "sim_eval", "summarise"]
+__all__ = [
+    "control_params",
+    "courses_of",
+    "map_course",
+    "map_eval",
+    "run_course",
+    "sim_eval",
+    "summarise",
+]
 
 _RETRY = 100000  # a course whose random world is invalid takes seed + _RETRY (then again)
 
@@ -58,23 +66,26 @@ def control_params(overrides: dict[str, Any] | None) -> Any:
     return ControlParams(**out)
 
 
+def _course_world(seed: int, difficulty: float) -> tuple[Any, int]:
+    """The course's world and the seed it was made with (see the module's doc)."""
+    from undergrowth import sim
+
+    for used in (seed + k * _RETRY for k in range(5)):  # the same for every system
+        try:
+            return sim.load_scenario("random", seed=used, difficulty=difficulty), used
+        except sim.ScenarioError as e:  # random_spec placed something off the terrain
+            log.warning("course seed %d: %s; trying seed %d", used, e, used + _RETRY)
+    raise ValueError(f"course seed {seed}: no valid random world in 5 tries")
+
+
 def run_course(task: tuple) -> dict[str, Any]:
     """One drive: (system, scenario seed, difficulty, sensor, max_time[, params overrides])
     -> its summary."""
-    from undergrowth import sim
     from undergrowth.control.loop import drive
 
     system, seed, difficulty, sensor, max_time = task[:5]
     params = control_params(task[5] if len(task) > 5 else None)
-    world, used = None, seed
-    for used in (seed + k * _RETRY for k in range(5)):  # the same for every system
-        try:
-            world = sim.load_scenario("random", seed=used, difficulty=difficulty)
-            break
-        except sim.ScenarioError as e:  # random_spec placed something off the terrain
-            log.warning("course seed %d: %s; trying seed %d", used, e, used + _RETRY)
-    if world is None:
-        raise ValueError(f"course seed {seed}: no valid random world in 5 tries")
+    world, used = _course_world(seed, difficulty)
     res = drive(world, sensor=sensor, max_time=max_time, system=system, seed=used, params=params)
     out = res.summary()
     out.update({"course_seed": seed, "world_seed": used, "difficulty": difficulty})
@@ -168,5 +179,61 @@ def sim_eval(
             "control_params": over,
         },  # fmt: skip
         "summary": summarise(rows),
+        "courses": rows,
+    }
+
+
+def map_course(task: tuple) -> dict[str, Any]:
+    """One open-loop trail drive: (scenario seed, difficulty, sensor[, TrailScoring]) -> our
+    map's scores along the trail (``map_scores.trail_scores``) with the course's seeds."""
+    from undergrowth.control.map_scores import TrailScoring, trail_scores
+
+    seed, difficulty, sensor = task[:3]
+    scoring = task[3] if len(task) > 3 else TrailScoring()
+    world, used = _course_world(seed, difficulty)
+    out = {"system": "ours", "course_seed": seed, "world_seed": used, "difficulty": difficulty}
+    out.update(trail_scores(world, sensor=sensor, scoring=scoring))
+    return out
+
+
+def map_eval(
+    courses: int,
+    seed: int = 0,
+    sensor: str = "ravon_lms291_pan",
+    workers: int = 1,
+    scoring: Any = None,
+) -> dict[str, Any]:
+    """Our map along the trails of sim-eval's courses, open loop (``sim-eval --open-loop``):
+    {"settings", "summary", "courses"}; the summary sums the courses' false critical
+    field-seconds (total and by type) and found truth-critical cell-seconds."""
+    from dataclasses import asdict
+
+    from undergrowth import sim
+    from undergrowth.control.map_scores import TrailScoring
+
+    sim.sensor(sensor)  # unknown names fail here, before any process starts
+    scoring = scoring if scoring is not None else TrailScoring()
+    tasks = [(cs, d, sensor, scoring) for cs, d in courses_of(courses, seed)]
+    rows = map_tasks(map_course, tasks, workers=workers)
+    by_type: dict[str, int] = {}
+    for r in rows:
+        for k, v in r["false_by_type"].items():
+            by_type[k] = by_type.get(k, 0) + v
+    snapshots = sum(r["snapshots"] for r in rows)
+    truth = sum(r["truth"] for r in rows)
+    found = sum(r["found"] for r in rows)
+    false = sum(r["false"] for r in rows)
+    return {
+        "settings": {"courses": courses, "seed": seed, "sensor": sensor, **asdict(scoring)},
+        "summary": {
+            "courses": len(rows),
+            "snapshots": snapshots,
+            "false": false,
+            "false_per_snapshot": round(false / snapshots, 2) if snapshots else None,
+            "false_by_type": dict(sorted(by_type.items(), key=lambda kv: -kv[1])),
+            "truth": truth,
+            "found": found,
+            "found_rate": round(found / truth, 3) if truth else None,
+        },
         "courses": rows,
     }
