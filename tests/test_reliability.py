@@ -443,6 +443,8 @@ def test_bad_configurations_are_named(data, message):
         (b"\xff\xfe\x00binary", "not a YAML text file"),
         (b"- 1\n- 2\n", "expected a mapping of sections"),
         (b"vehicle:\n  height: 1e-3\n", "a number was written as text"),
+        # nested deeper than PyYAML's recursive parser goes (found by fuzz_loaders)
+        (b"[" * 3000 + b"{" * 3000, "not valid YAML: nested too deeply"),
     ],
 )
 def test_bad_configuration_files_are_named(tmp_path, text, message):

@@ -169,6 +169,17 @@ def test_bad_files_name_the_file_and_the_key(tmp_path, data, message):
         ug.sim.load_scenario(_write(tmp_path, data))
 
 
+def test_scenario_files_nested_too_deeply_or_not_text_name_the_file(tmp_path):
+    deep = tmp_path / "deep.yaml"
+    deep.write_text("[" * 3000 + "{" * 3000)
+    with pytest.raises(ug.sim.ScenarioError, match=r"deep\.yaml: not valid YAML: nested too"):
+        ug.sim.load_scenario(deep)
+    binary = tmp_path / "binary.yaml"
+    binary.write_bytes(b"name: x\n\xff\xfe")
+    with pytest.raises(ug.sim.ScenarioError, match=r"binary\.yaml: not a YAML text file"):
+        ug.sim.load_scenario(binary)
+
+
 def test_missing_file_and_unknown_name():
     with pytest.raises(ValueError, match="nowhere.yaml: cannot read"):
         ug.sim.load_scenario("nowhere.yaml")

@@ -32,6 +32,17 @@ _TYPES = {"float": float, "int": int, "bool": bool}
 _PRESETS = Path(__file__).resolve().parent / "presets"
 
 
+def parse_yaml(text: str, where: str, error: type[Exception]) -> Any:
+    """``yaml.safe_load(text)``; malformed YAML, or YAML nested deeper than the parser's
+    recursion allows, raises ``error`` naming ``where``."""
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        raise error(f"{where}: not valid YAML: {e}") from None
+    except RecursionError:
+        raise error(f"{where}: not valid YAML: nested too deeply") from None
+
+
 class ConfigError(ValueError):
     """A configuration key is unknown, or its value has the wrong type or is out of range."""
 
@@ -190,10 +201,7 @@ class Config:
             raise ConfigError(f"{p}: cannot read configuration file ({e.strerror})") from None
         except UnicodeDecodeError as e:
             raise ConfigError(f"{p}: not a YAML text file (not UTF-8 at byte {e.start})") from None
-        try:
-            data = yaml.safe_load(text)
-        except yaml.YAMLError as e:
-            raise ConfigError(f"{p}: not valid YAML: {e}") from None
+        data = parse_yaml(text, str(p), ConfigError)
         try:
             return cls.from_dict(data)
         except ConfigError as e:

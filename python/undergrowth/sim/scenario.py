@@ -21,7 +21,7 @@ import numpy as np
 import yaml
 from pydantic import ValidationError
 
-from undergrowth.config import Config
+from undergrowth.config import Config, parse_yaml
 from undergrowth.sim.materials import material_table
 from undergrowth.sim.objects import place_objects
 from undergrowth.sim.random_scenario import random_spec
@@ -125,17 +125,18 @@ def scenario_spec(
     elif name.endswith((".yaml", ".yml")) or os.sep in name:
         path = Path(name)
         try:
-            source, text = str(path), path.read_text()
+            source, text = str(path), path.read_text(encoding="utf-8")
         except OSError as e:
             raise ScenarioError(f"{path}: cannot read scenario ({e.strerror})") from None
+        except UnicodeDecodeError as e:
+            raise ScenarioError(
+                f"{path}: not a YAML text file (not UTF-8 at byte {e.start})"
+            ) from None
     else:
         raise ScenarioError(
             f"unknown scenario '{name}'; choose from {', '.join(scenarios())} or give a .yaml file"
         )
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as e:
-        raise ScenarioError(f"{source}: not valid YAML ({e})") from None
+    data = parse_yaml(text, source, ScenarioError)
     return parse_scenario(data, source), source
 
 
