@@ -83,20 +83,21 @@ bool GridMap::RestsOnContact(const Field& f, const ObjectPart& overhang) const {
     return Bottom(f, overhang) <= top + static_cast<float>(vsize_);
 }
 
-// True when the ground of the field and of every field within 0.4 m is known, and every ground
-// known within a metre lies within the wheels' step of the field's, allowing for that ground's
-// slope over the distance: the terrain itself does not step here. (Unseen ground next to it
-// may be the floor of a ditch whose far wall this is.)
+// True when the ground of the field and of the fields up to two away in each direction (0.4 m
+// with 0.2 m fields) is known, and every ground known within a metre lies within the wheels'
+// step of the field's, allowing for that ground's slope over the distance: the terrain itself
+// does not step here. (Unseen ground next to it may be the floor of a ditch whose far wall
+// this is.)
 bool GridMap::LevelAround(Index idx) const {
     const float z = fields_[Storage(idx)].ground.elevation;
     if (!std::isfinite(z)) return false;
     const auto step = static_cast<float>(config_.vehicle.max_step);
-    const float close = 0.4F + 1e-3F;
+    const auto close = static_cast<float>(2.0 * res_ * std::sqrt(2.0) + 1e-6);  // the 5 x 5
     bool level = true;
     ForFieldsWithinAMetre(idx, [&](std::size_t nb, float d) {
         const GroundInfo& g = fields_[nb].ground;
         if (!std::isfinite(g.elevation)) {
-            if (d <= close * 1.4143F) level = false;
+            if (d <= close) level = false;
             return;
         }
         const float fall = std::isfinite(g.slope) ? std::abs(std::tan(g.slope)) : 0.0F;
