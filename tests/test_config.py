@@ -133,3 +133,17 @@ def test_dump_config_text_loads_back_to_the_defaults():
     assert set(data) == {
         "vehicle", "mount", "scan", "vegetation", "terrain", "cluster", "rating", "map", "sensors"
     }  # fmt: skip
+
+
+def test_yaml_nested_deeper_than_the_limit_is_refused_before_parsing(tmp_path):
+    from undergrowth.config import MAX_YAML_NESTING
+
+    path = tmp_path / "deep.yaml"
+    n = MAX_YAML_NESTING
+    path.write_text("vehicle: " + "[" * n + "]" * n + "\n")  # parses; then a bad value
+    with pytest.raises(ug.ConfigError) as err:
+        ug.Config.from_yaml(path)
+    assert "nested too deeply" not in str(err.value)
+    path.write_text("vehicle: " + "[" * (n + 1) + "]" * (n + 1) + "\n")
+    with pytest.raises(ug.ConfigError, match="nested too deeply"):
+        ug.Config.from_yaml(path)

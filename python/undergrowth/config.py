@@ -17,6 +17,7 @@ from __future__ import annotations
 import difflib
 import math
 import os
+import re
 import tempfile
 from pathlib import Path
 from typing import Any, ClassVar
@@ -32,9 +33,29 @@ _TYPES = {"float": float, "int": int, "bool": bool}
 _PRESETS = Path(__file__).resolve().parent / "presets"
 
 
+#: Flow collections ([...] and {...}) nested deeper than this are refused before parsing: no
+#: configuration or scenario needs more than a few levels, and PyYAML's recursive parser takes
+#: seconds over a few thousand of them before it fails.
+MAX_YAML_NESTING = 64
+
+
+def _flow_nesting(text: str) -> int:
+    """The deepest nesting of [ and { in the text (brackets in quoted strings count too)."""
+    depth = peak = 0
+    for ch in re.sub(r"[^\[\]{}]+", "", text):
+        depth = depth + 1 if ch in "[{" else max(0, depth - 1)
+        peak = max(peak, depth)
+    return peak
+
+
 def parse_yaml(text: str, where: str, error: type[Exception]) -> Any:
-    """``yaml.safe_load(text)``; malformed YAML, or YAML nested deeper than the parser's
-    recursion allows, raises ``error`` naming ``where``."""
+    """``yaml.safe_load(text)``; malformed YAML, or YAML nested deeper than MAX_YAML_NESTING
+    flow levels or than the parser's recursion allows, raises ``error`` naming ``where``."""
+    if _flow_nesting(text) > MAX_YAML_NESTING:
+        raise error(
+            f"{where}: not valid YAML: nested too deeply (more than {MAX_YAML_NESTING} "
+            "levels of [ or {)"
+        )
     try:
         return yaml.safe_load(text)
     except yaml.YAMLError as e:
