@@ -12,24 +12,12 @@ from undergrowth.control.evaluate import map_eval
 from undergrowth.control.map_scores import (
     TrailScoring,
     _dilate,
-    densify,
     snapshot_scores,
     trail_scores,
 )
 from undergrowth.sim.results import TruthMap
 
 runner = CliRunner()
-
-
-def test_densify_keeps_the_ends_and_the_spacing():
-    d = densify([[0.0, 0.0], [1.0, 0.0], [1.0, 0.55]], step=0.1)
-    assert np.allclose(d[0], [0, 0]) and np.allclose(d[-1], [1, 0.55])
-    gaps = np.hypot(*np.diff(d, axis=0).T)
-    assert gaps.max() <= 0.1 + 1e-12 and gaps.min() > 0
-    assert any(np.allclose(p, [1, 0]) for p in d)  # the corner is a point of it
-    for bad in ([[0.0, 0.0]], [[0.0, 0.0], [np.nan, 1.0]]):
-        with pytest.raises(ValueError, match="trail"):
-            densify(bad)
 
 
 def test_scoring_rejects_bad_distances():
@@ -47,7 +35,7 @@ def _scene():
                      resolution=0.2)  # fmt: skip
     row, col = truth.index(5.1, 0.1)
     obstacle[row, col] = int(Obstacle.OVERHANGING)
-    trail = densify([[-10.0, 0.0], [10.0, 0.0]])
+    trail = np.array([[-10.0, 0.0], [10.0, 0.0]])
     cells = np.array([[5.1, 0.1]])
     near = _dilate(obstacle > 0, 3)  # 0.6 m
     return truth, trail, cells, near

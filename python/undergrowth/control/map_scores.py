@@ -25,8 +25,9 @@ from typing import Any
 import numpy as np
 
 from undergrowth.config import Config
+from undergrowth.sim.geometry2d import polyline_distance
 
-__all__ = ["TrailScoring", "densify", "snapshot_scores", "trail_scores"]
+__all__ = ["TrailScoring", "snapshot_scores", "trail_scores"]
 
 
 @dataclass(frozen=True)
@@ -54,25 +55,13 @@ class TrailScoring:
                 raise ValueError(f"TrailScoring.{name}: need 0 <= near < far, got {(lo, hi)}")
 
 
-def densify(polyline: Any, step: float = 0.1) -> np.ndarray:
-    """(M, 2) points along the polyline, at most ``step`` [m] apart, ends included."""
-    p = np.asarray(polyline, dtype=float).reshape(-1, 2)
-    if len(p) < 2 or not np.all(np.isfinite(p)):
-        raise ValueError("trail: need at least two finite (x, y) points")
-    out = [p[:1]]
-    for a, b in zip(p[:-1], p[1:], strict=True):
-        n = max(1, int(np.ceil(np.hypot(*(b - a)) / step)))
-        out.append(a + np.linspace(0.0, 1.0, n + 1)[1:, None] * (b - a))
-    return np.concatenate(out)
-
-
-def _distance_to(points: np.ndarray, dense: np.ndarray, chunk: int = 2048) -> np.ndarray:
-    """Shortest distance from each point to the densified polyline."""
+def _distance_to(points: np.ndarray, others: np.ndarray, chunk: int = 2048) -> np.ndarray:
+    """Shortest distance from each point to the nearest of ``others`` (M, 2)."""
     out = np.empty(len(points))
     for k in range(0, len(points), chunk):
         q = points[k : k + chunk]
         out[k : k + chunk] = np.sqrt(
-            ((q[:, None, :] - dense[None, :, :]) ** 2).sum(axis=2).min(axis=1)
+            ((q[:, None, :] - others[None, :, :]) ** 2).sum(axis=2).min(axis=1)
         )
     return out
 
@@ -100,14 +89,15 @@ def snapshot_scores(
     critical_xy: np.ndarray,
     critical_type: np.ndarray,
     pose: np.ndarray,
-    dense_trail: np.ndarray,
+    trail: np.ndarray,
     truth: Any,
     truth_cells: np.ndarray,
     near_truth: np.ndarray,
     scoring: TrailScoring = TrailScoring(),
 ) -> Counter:
     """Scores of one snapshot: ``critical_xy`` (K, 2) world centres of our critical fields and
-    their ``critical_type`` (K,) Obstacle values; ``pose`` the 4x4 world_T_vehicle;
+    their ``critical_type`` (K,) Obstacle values; ``pose`` the 4x4 world_T_vehicle; ``trail``
+    the (P, 2) polyline;
     ``truth_cells`` (T, 2) truth-critical cell centres within the recall corridor of the
     trail; ``near_truth`` the truth grid's critical cells dilated by the tolerance. Returns
     counts: "false", "false <TYPE>", "truth", "found"."""
@@ -121,7 +111,7 @@ def snapshot_scores(
     sel = (d >= scoring.reach[0]) & (d <= scoring.reach[1])
     if sel.any():
         q, k = xy[sel], kinds[sel]
-        on = _distance_to(q, dense_trail) <= scoring.corridor
+        on = polyline_distance(trail, q[:, 0], q[:, 1]) <= scoring.corridor
         q, k = q[on], k[on]
         row, col = truth.index(q[:, 0], q[:, 1])
         inside = row >= 0
@@ -162,14 +152,14 @@ def trail_scores(
     truth = world.truth_map(resolution=cfg.map.field_size)
     crit = _critical_grid(truth)
     near = _dilate(crit, int(np.ceil(scoring.tolerance / truth.resolution - 1e-9)))
-    dense = densify(world.path)
+    trail = np.asarray(world.path, dtype=float)
     rows, cols = np.nonzero(crit)
     x0, y0 = truth.origin
     cells = np.column_stack(
         [x0 + (cols + 0.5) * truth.resolution, y0 + (rows + 0.5) * truth.resolution]
     )
     if len(cells):
-        cells = cells[_distance_to(cells, dense) <= scoring.recall_corridor]
+        cells = cells[polyline_distance(trail, cells[:, 0], cells[:, 1]) <= scoring.recall_corridor]
     pipe = Pipeline(cfg)
     every = max(1, int(round(scoring.period / sim.sensor(sensor).period)))
     total: Counter = Counter()
@@ -185,7 +175,7 @@ def trail_scores(
         res = pipe.map.resolution
         xy = np.column_stack([ox + (cc + 0.5) * res, oy + (r + 0.5) * res])
         kinds = np.nan_to_num(layers["obstacle"][r, cc]).astype(int)
-        total.update(snapshot_scores(xy, kinds, vehicle, dense, truth, cells, near, scoring))
+        total.update(snapshot_scores(xy, kinds, vehicle, trail, truth, cells, near, scoring))
         snapshots += 1
 
     drive(world, world.path, sensor=sensor, speed=scoring.speed, pipeline=pipe,
