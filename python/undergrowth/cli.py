@@ -350,6 +350,7 @@ def _map_eval(courses: int, seed: int, sensor: str, json_out: Path | None, worke
 
     from undergrowth.config import atomic_write_text
     from undergrowth.control.evaluate import map_eval
+    from undergrowth.control.map_scores import GROUND_BANDS
 
     if param:
         _fail("--open-loop: no behaviours drive, so --param does not apply")
@@ -370,6 +371,18 @@ def _map_eval(courses: int, seed: int, sensor: str, json_out: Path | None, worke
     table.add_row(str(r["courses"]), str(r["snapshots"]), str(r["false"]), kinds,
                   f"{r['found']} of {r['truth']} ({rate})")  # fmt: skip
     console.print(table)
+    err = rep["settings"]["ground_error"]
+    ground = Table(title="our ground against the truth's, by the truth's vegetation height")
+    for col in ("vegetation", "fields [field-s]", "mean |error|", f"> {err:g} m high",
+                f"> {err:g} m low"):  # fmt: skip
+        ground.add_column(col, justify="right")
+    bands = {name: (lo, hi) for name, lo, hi in GROUND_BANDS}
+    for band, g in r["ground"].items():
+        lo, hi = bands[band]
+        what = f"{band} ({lo:g}-{hi:g} m)" if np.isfinite(hi) else f"{band} (>= {lo:g} m)"
+        high, low = f"{100 * g['high_share']:.1f} %", f"{100 * g['low_share']:.1f} %"
+        ground.add_row(what, str(g["fields"]), f"{g['mean_abs_m']:.3f} m", high, low)
+    console.print(ground)
     if json_out is not None:
         atomic_write_text(json_out, json.dumps(rep, indent=2) + "\n")
 

@@ -205,7 +205,9 @@ def map_eval(
 ) -> dict[str, Any]:
     """Our map along the trails of sim-eval's courses, open loop (``sim-eval --open-loop``):
     {"settings", "summary", "courses"}; the summary sums the courses' false critical
-    field-seconds (total and by type) and found truth-critical cell-seconds."""
+    field-seconds (total and by type) and found truth-critical cell-seconds, and gives per
+    vegetation band the ground error: field-seconds, mean |error| [m], and the shares more
+    than ``ground_error`` too high and too low."""
     from dataclasses import asdict
 
     from undergrowth import sim
@@ -219,6 +221,14 @@ def map_eval(
     for r in rows:
         for k, v in r["false_by_type"].items():
             by_type[k] = by_type.get(k, 0) + v
+    ground: dict[str, dict[str, float]] = {}
+    for r in rows:
+        for band, g in r["ground"].items():
+            acc = ground.setdefault(band, {"fields": 0, "abs": 0.0, "high": 0, "low": 0})
+            acc["fields"] += g["fields"]
+            acc["abs"] += g["mean_abs_m"] * g["fields"]
+            acc["high"] += g["high"]
+            acc["low"] += g["low"]
     snapshots = sum(r["snapshots"] for r in rows)
     truth = sum(r["truth"] for r in rows)
     found = sum(r["found"] for r in rows)
@@ -234,6 +244,15 @@ def map_eval(
             "truth": truth,
             "found": found,
             "found_rate": round(found / truth, 3) if truth else None,
+            "ground": {
+                band: {
+                    "fields": g["fields"],
+                    "mean_abs_m": round(g["abs"] / g["fields"], 3),
+                    "high_share": round(g["high"] / g["fields"], 4),
+                    "low_share": round(g["low"] / g["fields"], 4),
+                }
+                for band, g in ground.items()
+            },
         },
         "courses": rows,
     }

@@ -14,6 +14,13 @@ truth map:
   trail and ``recall_reach`` ahead of the robot (in front of its axle) that have one of our
   critical fields within ``found_within``, against all such cells. Unseen ditch floors count
   as not found, so the rate is below 1 even for a good map; compare it between builds.
+- **ground error under vegetation**: each known field's elevation within ``corridor`` of the
+  trail and ``reach`` of the robot against the truth's ground, by the truth's vegetation
+  height there (``GROUND_BANDS``: bare, low, medium, tall), as field-seconds, the mean
+  absolute error and the field-seconds more than ``ground_error`` too high or too low. Cells
+  whose truth holds a solid or critical obstacle (a rock's top, a ditch's floor, a trunk) are
+  left out: there the map's ground is not the truth's terrain. Seen from afar, the surface
+  rides on the grass tops; this says how often, and how far.
 """
 
 from __future__ import annotations
@@ -27,7 +34,11 @@ import numpy as np
 from undergrowth.config import Config
 from undergrowth.sim.geometry2d import polyline_distance
 
-__all__ = ["TrailScoring", "snapshot_scores", "trail_scores"]
+__all__ = ["GROUND_BANDS", "TrailScoring", "ground_scores", "snapshot_scores", "trail_scores"]
+
+# The truth's vegetation height [m] bands of the ground error: (name, from, below).
+GROUND_BANDS = (("bare", 0.0, 0.05), ("low", 0.05, 0.3), ("medium", 0.3, 0.6),
+                ("tall", 0.6, float("inf")))  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -42,10 +53,11 @@ class TrailScoring:
     found_within: float = 0.3  # one of our critical fields this close finds the cell
     period: float = 1.0  # [s] between snapshots
     speed: float = 1.0  # [m/s] along the trail
+    ground_error: float = 0.3  # [m] a field's ground this far off the truth's is high or low
 
     def __post_init__(self) -> None:
         for name in ("corridor", "tolerance", "recall_corridor", "found_within", "period",
-                     "speed"):  # fmt: skip
+                     "speed", "ground_error"):  # fmt: skip
             v = getattr(self, name)
             if not (np.isfinite(v) and v > 0):
                 raise ValueError(f"TrailScoring.{name}: need a positive number, got {v!r}")
@@ -134,6 +146,69 @@ def snapshot_scores(
     return c
 
 
+def ground_scores(
+    xy: np.ndarray,
+    elevation: np.ndarray,
+    pose: np.ndarray,
+    trail: np.ndarray,
+    truth: Any,
+    scoring: TrailScoring = TrailScoring(),
+) -> Counter:
+    """Ground error of one snapshot: ``xy`` (K, 2) world centres of our known fields and their
+    ``elevation`` (K,) [m]; ``truth`` needs the layers obstacle, ground_height and
+    vegetation_height. Returns per band of ``GROUND_BANDS`` the counts "ground <band>",
+    "high <band>", "low <band>" and "abs <band>" (the sum of |error| [m])."""
+    from undergrowth import Obstacle
+
+    c: Counter = Counter()
+    pts = np.asarray(xy, dtype=float).reshape(-1, 2)
+    z = np.asarray(elevation, dtype=float).reshape(-1)
+    if len(pts) != len(z):
+        raise ValueError(f"ground_scores: {len(pts)} fields but {len(z)} elevations")
+    d = np.hypot(pts[:, 0] - pose[0, 3], pts[:, 1] - pose[1, 3])
+    sel = (d >= scoring.reach[0]) & (d <= scoring.reach[1]) & np.isfinite(z)
+    if not sel.any():
+        return c
+    pts, z = pts[sel], z[sel]
+    on = polyline_distance(trail, pts[:, 0], pts[:, 1]) <= scoring.corridor
+    pts, z = pts[on], z[on]
+    row, col = truth.index(pts[:, 0], pts[:, 1])
+    inside = row >= 0
+    row, col, z = row[inside], col[inside], z[inside]
+    kind = truth.layers["obstacle"][row, col]
+    open_ground = np.isin(kind, [int(Obstacle.NONE), int(Obstacle.VEGETATION),
+                                 int(Obstacle.HARMLESS_OVERHANG)])  # fmt: skip
+    row, col, z = row[open_ground], col[open_ground], z[open_ground]
+    err = z - truth.layers["ground_height"][row, col]
+    veg = truth.layers["vegetation_height"][row, col]
+    for name, lo, hi in GROUND_BANDS:
+        m = (veg >= lo) & (veg < hi) & np.isfinite(err)
+        if not m.any():
+            continue
+        e = err[m]
+        c["ground " + name] += int(m.sum())
+        c["high " + name] += int((e > scoring.ground_error).sum())
+        c["low " + name] += int((e < -scoring.ground_error).sum())
+        c["abs " + name] += float(np.abs(e).sum())
+    return c
+
+
+def ground_summary(counts: Counter) -> dict[str, dict[str, float]]:
+    """Per band with fields: {"fields", "mean_abs_m", "high", "low"} from summed
+    ``ground_scores`` counts (high and low as field-seconds)."""
+    out = {}
+    for name, _, _ in GROUND_BANDS:
+        n = int(counts.get("ground " + name, 0))
+        if n:
+            out[name] = {
+                "fields": n,
+                "mean_abs_m": round(float(counts["abs " + name]) / n, 4),
+                "high": int(counts.get("high " + name, 0)),
+                "low": int(counts.get("low " + name, 0)),
+            }
+    return out
+
+
 def trail_scores(
     world: Any,
     sensor: str = "ravon_lms291_pan",
@@ -141,7 +216,8 @@ def trail_scores(
     scoring: TrailScoring = TrailScoring(),
 ) -> dict[str, Any]:
     """Drives the world's trail open loop and scores our map once per ``scoring.period``:
-    {"snapshots", "false", "false_by_type", "truth", "found"} (see the module's doc)."""
+    {"snapshots", "false", "false_by_type", "truth", "found", "ground"} (see the module's
+    doc; "ground" as ``ground_summary``)."""
     from undergrowth import sim
     from undergrowth.pipeline import Pipeline
     from undergrowth.simdrive import drive
@@ -176,6 +252,10 @@ def trail_scores(
         xy = np.column_stack([ox + (cc + 0.5) * res, oy + (r + 0.5) * res])
         kinds = np.nan_to_num(layers["obstacle"][r, cc]).astype(int)
         total.update(snapshot_scores(xy, kinds, vehicle, trail, truth, cells, near, scoring))
+        gr, gc = np.nonzero(np.isfinite(layers["elevation"]))
+        gxy = np.column_stack([ox + (gc + 0.5) * res, oy + (gr + 0.5) * res])
+        total.update(ground_scores(gxy, layers["elevation"][gr, gc], vehicle, trail, truth,
+                                   scoring))  # fmt: skip
         snapshots += 1
 
     drive(world, world.path, sensor=sensor, speed=scoring.speed, pipeline=pipe,
@@ -188,4 +268,5 @@ def trail_scores(
         },
         "truth": int(total["truth"]),
         "found": int(total["found"]),
+        "ground": ground_summary(total),
     }
