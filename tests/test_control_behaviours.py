@@ -28,7 +28,7 @@ from undergrowth.control.behaviours import (
 )
 from undergrowth.control.network import Network
 from undergrowth.control.perception import fill_sectors
-from undergrowth.control.vehicle import ControlParams
+from undergrowth.control.vehicle import ControlParams, wheelbase
 from undergrowth.pipeline import Pipeline
 
 CFG = ug.Config()
@@ -103,6 +103,19 @@ def test_follow_path_turns_hardest_towards_a_point_behind():
     follow = FollowPath(V)
     k = [follow.evaluate(perceive(path_bearing=b)).u.curvature for b in (1.0, 2.0, 3.1, -3.1)]
     assert 0 < k[0] < k[1] == k[2] and k[3] == -k[2]
+
+
+def test_follow_path_turns_tightest_for_a_far_point_behind():
+    # The trail 12 m off behind after a detour: 2 / d would be a circle 12 m across, driven on
+    # away from the trail; the tightest turn the steering allows is taken instead.
+    follow = FollowPath(V)
+    kmax = 2.0 * math.tan(math.radians(ControlParams().max_steer_deg)) / wheelbase(ug.Config())
+    assert follow.max_curvature == pytest.approx(kmax)
+    far = follow.evaluate(perceive(path_bearing=2.6, path_distance=12.0)).u.curvature
+    near = follow.evaluate(perceive(path_bearing=-2.6, path_distance=1.0)).u.curvature
+    assert far == pytest.approx(kmax) and near == pytest.approx(-2.0)  # 2 / d is tighter
+    ahead = follow.evaluate(perceive(path_bearing=1.0, path_distance=12.0)).u.curvature
+    assert ahead == pytest.approx(2.0 * math.sin(1.0) / 12.0)  # ahead: pure pursuit as is
 
 
 def test_slow_down_for_vegetation_ahead_only():

@@ -390,6 +390,13 @@ class Behaviour(ABC):
         return v.front_x - v.length, 0.5 * v.width, self.p.side_margin, pivot
 
     @property
+    def max_curvature(self) -> float:
+        """[1/m] the tightest turn in normal steering, 2 tan(max steer) / wheelbase (as
+        ``vehicle.Vehicle.max_curvature``)."""
+        v = self.vehicle
+        return 2.0 * math.tan(math.radians(self.p.max_steer_deg)) / (v.length - v.wheel_diameter)
+
+    @property
     def half_width(self) -> float:
         return 0.5 * self.vehicle.width + self.p.corridor_margin
 
@@ -420,10 +427,15 @@ class FollowPath(Behaviour):
 
     def output(self, p: Perception) -> Command:
         b = p.path_bearing
-        # Pure pursuit's 2 sin(b) / d, held at its largest once the point lies behind: there
-        # sin(b) falls back to 0 and a point straight behind would be driven away from.
-        lateral = math.sin(b) if abs(b) <= 0.5 * math.pi else math.copysign(1.0, b)
-        k = 2.0 * lateral / max(p.path_distance, 1e-3)
+        # Pure pursuit's 2 sin(b) / d while the point lies ahead. Once it lies behind, the
+        # tightest turn towards it: sin(b) falls back to 0 there (a point straight behind
+        # would be driven away from), and 2 / d for a far point (the trail 12 m off after a
+        # detour) is a circle of d across, which drives on away from it for as long again.
+        d = max(p.path_distance, 1e-3)
+        if abs(b) <= 0.5 * math.pi:
+            k = 2.0 * math.sin(b) / d
+        else:
+            k = math.copysign(max(2.0 / d, self.max_curvature), b)
         turn = max(0.2, math.cos(b))  # slower while facing away from the path
         return Command(self.vehicle.max_speed * turn, k)
 
