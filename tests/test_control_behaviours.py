@@ -157,6 +157,22 @@ def test_evade_turns_away_from_a_critical_obstacle_and_stop_holds_when_too_close
     assert evade.evaluate(perceive()).a == 0.0
 
 
+def test_evade_turns_tightest_when_the_path_leads_back():
+    # A wall ahead, the route's look-ahead point 150 degrees to the left (it leads back round
+    # the wall): the widest arc (50 degrees at the look-ahead, 0.51 1/m) would run along the
+    # wall; the tightest turn the steering allows is a candidate and comes nearest the point.
+    wall = [(2.8, y, 3, 1.0) for y in np.arange(-2.0, 2.01, 0.2)]
+    evade = EvadeCritical(V)
+    back = evade.evaluate(perceive(*wall, path_bearing=math.radians(150), path_distance=3.0))
+    assert back.a > 0.5 and back.u.crab == 0.0
+    assert back.u.curvature == pytest.approx(evade.max_curvature)
+    widest = 2.0 * math.sin(math.radians(50.0)) / ControlParams().lookahead
+    assert evade.max_curvature > widest
+    # with the point within the arcs' reach the candidates are the arcs and crabs as before
+    ahead = EvadeCritical(V).evaluate(perceive(*wall, path_bearing=math.radians(40)))
+    assert ahead.u.curvature <= widest + 1e-9
+
+
 class _Bumper:
     def __init__(self, rigid):
         self.rigid, self.deflection, self.point = rigid, 0.08 if rigid else 0.0, (1.0, 0.0)

@@ -589,10 +589,18 @@ class EvadeCritical(Behaviour):
         Squeezing: only the narrow squeeze margin is free."""
         pts = p.points(True, self.vehicle)
         look, need, fx = self.p.lookahead, self.p.evade_free, self.vehicle.front_x
-        nb = len(self.bearings)
-        curv = np.concatenate([2.0 * np.sin(self.bearings) / look, np.zeros(len(self.crabs))])
+        arcs, bearings = 2.0 * np.sin(self.bearings) / look, self.bearings
+        if abs(p.path_bearing) > self.bearings[-1]:
+            # the path lies beyond the widest arc (the route leads back round what blocks the
+            # way): the tightest turns the steering allows are candidates too
+            kmax = self.max_curvature
+            if kmax > arcs[-1]:
+                arcs = np.concatenate([arcs, [kmax, -kmax]])
+                bearings = np.concatenate([bearings, [0.5 * math.pi, -0.5 * math.pi]])
+        nb = len(arcs)
+        curv = np.concatenate([arcs, np.zeros(len(self.crabs))])
         crab = np.concatenate([np.zeros(nb), self.crabs])
-        heading = np.concatenate([self.bearings, self.crabs])
+        heading = np.concatenate([bearings, self.crabs])
         w = 0.5 * self.vehicle.width
         hws = (self.half_width, w, w + self.p.squeeze_margin)
         wider = np.full(len(curv), need)
