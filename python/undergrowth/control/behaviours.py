@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from undergrowth.control.vehicle import ControlParams, clamp
+from undergrowth.control.vehicle import ControlParams, clamp, tightest_curvature
 
 __all__ = [
     "BackOff",
@@ -391,10 +391,8 @@ class Behaviour(ABC):
 
     @property
     def max_curvature(self) -> float:
-        """[1/m] the tightest turn in normal steering, 2 tan(max steer) / wheelbase (as
-        ``vehicle.Vehicle.max_curvature``)."""
-        v = self.vehicle
-        return 2.0 * math.tan(math.radians(self.p.max_steer_deg)) / (v.length - v.wheel_diameter)
+        """[1/m] the tightest turn in normal steering (``vehicle.tightest_curvature``)."""
+        return tightest_curvature(self.vehicle, self.p.max_steer_deg)
 
     @property
     def half_width(self) -> float:

@@ -24,12 +24,20 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from undergrowth.config import Config
 
-__all__ = ["ControlParams", "Vehicle", "VehicleState", "control_config", "wheelbase"]
+__all__ = [
+    "ControlParams",
+    "Vehicle",
+    "VehicleState",
+    "control_config",
+    "tightest_curvature",
+    "wheelbase",
+]
 
 
 def clamp(x: float, lo: float, hi: float) -> float:
@@ -144,6 +152,14 @@ def wheelbase(config: Config) -> float:
     return float(v.length - v.wheel_diameter)
 
 
+def tightest_curvature(vehicle: Any, max_steer_deg: float) -> float:
+    """[1/m] the tightest normal-steering curvature of a ``ug.Config().vehicle`` whose wheels
+    turn at most max_steer_deg, front and rear in counter-phase: 2 tan(max steer) / wheelbase."""
+    return (
+        2.0 * math.tan(math.radians(max_steer_deg)) / float(vehicle.length - vehicle.wheel_diameter)
+    )
+
+
 @dataclass
 class VehicleState:
     """Pose of the vehicle frame in the world (x, y [m], yaw [rad]), longitudinal speed u
@@ -180,7 +196,7 @@ class Vehicle:
     @property
     def max_curvature(self) -> float:
         """[1/m] tightest normal-steering curvature: 2 tan(max steer) / L."""
-        return 2.0 * math.tan(self.max_steer) / self.L
+        return tightest_curvature(self.config.vehicle, self.params.max_steer_deg)
 
     def curvature(self) -> float:
         """[1/m] yaw per metre along x at the current wheel angles."""
