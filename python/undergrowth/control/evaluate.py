@@ -13,6 +13,7 @@ goal (40 m along a trail) with no collision.
 from __future__ import annotations
 
 import logging
+from collections import Counter
 from collections.abc import Callable
 from typing import Any
 
@@ -211,7 +212,7 @@ def map_eval(
     from dataclasses import asdict
 
     from undergrowth import sim
-    from undergrowth.control.map_scores import TrailScoring
+    from undergrowth.control.map_scores import TrailScoring, ground_summary
 
     sim.sensor(sensor)  # unknown names fail here, before any process starts
     scoring = scoring if scoring is not None else TrailScoring()
@@ -221,14 +222,14 @@ def map_eval(
     for r in rows:
         for k, v in r["false_by_type"].items():
             by_type[k] = by_type.get(k, 0) + v
-    ground: dict[str, dict[str, float]] = {}
+    counts: Counter = Counter()  # the courses' ground rows back as ground_scores counts
     for r in rows:
         for band, g in r["ground"].items():
-            acc = ground.setdefault(band, {"fields": 0, "abs": 0.0, "high": 0, "low": 0})
-            acc["fields"] += g["fields"]
-            acc["abs"] += g["mean_abs_m"] * g["fields"]
-            acc["high"] += g["high"]
-            acc["low"] += g["low"]
+            counts["ground " + band] += g["fields"]
+            counts["high " + band] += g["high"]
+            counts["low " + band] += g["low"]
+            counts["abs " + band] += g["mean_abs_m"] * g["fields"]
+    ground = ground_summary(counts)
     snapshots = sum(r["snapshots"] for r in rows)
     truth = sum(r["truth"] for r in rows)
     found = sum(r["found"] for r in rows)
@@ -247,7 +248,7 @@ def map_eval(
             "ground": {
                 band: {
                     "fields": g["fields"],
-                    "mean_abs_m": round(g["abs"] / g["fields"], 3),
+                    "mean_abs_m": round(g["mean_abs_m"], 3),
                     "high_share": round(g["high"] / g["fields"], 4),
                     "low_share": round(g["low"] / g["fields"], 4),
                 }
