@@ -276,17 +276,20 @@ struct RatingParams {
 
 /// The short-term memory (paper Sec. VI): a scrolling robot-centred grid map.
 struct MapParams {
-    double size = 40.0;            ///< [m] side of the square map, a whole number of elements.
-    double field_size = 0.2;       ///< [m] side of one field (one wheel's contact area).
-    int element_fields = 5;        ///< fields per element side: 1 m elements of 5 x 5 fields.
-    double centre_margin = 0.1;    ///< [m] the centre area is one element plus this each side.
-    double ground_update = 0.3;    ///< weight of the newest scan in a field's ground estimate.
-    double voxel_size = 0.2;       ///< [m] height of one voxel of a field's column.
-    double trace_length = 4.0;     ///< [m] the last stretch of each beam traced through voxels.
-    int trace_every = 4;           ///< every k-th beam (and its return) enters the voxels.
-    double scan_weight = 20.0;     ///< [beams] weight of the scan's verdict against voxels.
-    double permeable_share = 0.3;  ///< voxel pass share at which a structure is fully flexible.
-    double critical_share = 0.1;   ///< share of critical returns a ground-contact part needs.
+    double size = 40.0;             ///< [m] side of the square map, a whole number of elements.
+    double field_size = 0.2;        ///< [m] side of one field (one wheel's contact area).
+    int element_fields = 5;         ///< fields per element side: 1 m elements of 5 x 5 fields.
+    double centre_margin = 0.1;     ///< [m] the centre area is one element plus this each side.
+    double ground_update = 0.3;     ///< weight of the newest scan in a field's ground estimate.
+    double voxel_size = 0.2;        ///< [m] height of one voxel of a field's column.
+    double trace_length = 4.0;      ///< [m] the last stretch of each beam traced through voxels.
+    int trace_every = 4;            ///< every k-th beam (and its return) enters the voxels.
+    double scan_weight = 20.0;      ///< [beams] weight of the scan's verdict against voxels.
+    double permeable_share = 0.3;   ///< voxel pass share at which a structure is fully flexible.
+    double critical_share = 0.1;    ///< share of critical returns a ground-contact part needs.
+    int branch_votes = 5;           ///< critical returns that make a thin overhang a branch.
+    double branch_share = 0.8;      ///< share of its returns critical, for such a branch.
+    double branch_thickness = 0.2;  ///< [m] at most this from its bottom to its top.
 
     int FieldsPerSide() const { return static_cast<int>(std::lround(size / field_size)); }
     double ElementSize() const { return field_size * element_fields; }  ///< [m]
@@ -340,6 +343,22 @@ struct MapParams {
               "above it is a bush; a trunk's field is mostly trunk returns. 0: any critical "
               "return makes the part critical (the union of all evidence)",
               0.0, 1.0));
+        f(p.branch_votes,
+          Between("branch_votes", "returns",
+                  "an overhang part over vegetation or a structure to test reads as resting on "
+                  "it (a bush's top seen apart from the bush) unless it is a branch: at least "
+                  "this many returns judged critical by their scans, at least branch_share of "
+                  "all its returns, and at most branch_thickness thick. Scans that see a low "
+                  "branch over tall grass join some of its returns to the grass, lifting the "
+                  "grass's top to the branch",
+                  1.0, 65535.0));
+        f(p.branch_share, Between("branch_share", "",
+                                  "share of a branch's returns that its scans judged critical "
+                                  "(see branch_votes)",
+                                  0.0, 1.0));
+        f(p.branch_thickness, NonNegative("branch_thickness", "m",
+                                          "a branch's part is at most this from its lowest to "
+                                          "its highest return (see branch_votes)"));
     }
 };
 

@@ -254,7 +254,8 @@ private:
     void CountPassAt(std::size_t storage, float z0, float z1);
     float Vegetation(const Field& f, int slot, std::size_t s, float* permeability) const;
     // Whether an OVERHANGING part starts within a voxel of the top of the field's
-    // ground-contact structure (then it is that structure's upper part).
+    // ground-contact structure (then it is that structure's upper part), unless it is a branch
+    // (thin, and its scans called it critical: map.branch_votes, branch_share, branch_thickness).
     bool RestsOnContact(const Field& f, const ObjectPart& overhang) const;
     bool LevelAround(Index idx) const;
 

@@ -75,6 +75,16 @@ float GridMap::Top(const Field& f, const ObjectPart& part) const {
 }
 
 bool GridMap::RestsOnContact(const Field& f, const ObjectPart& overhang) const {
+    // A branch, not the top of what is below: thin, and nearly all its returns called critical
+    // (a bush's top seen apart from the bush has few such votes: its scans mostly joined it to
+    // the bush).
+    const MapParams& mp = config_.map;
+    if (overhang.critical >= mp.branch_votes &&
+        static_cast<double>(overhang.critical) >=
+            mp.branch_share * static_cast<double>(overhang.hits) &&
+        Top(f, overhang) - Bottom(f, overhang) <= static_cast<float>(mp.branch_thickness)) {
+        return false;
+    }
     const ObjectPart& veg = f.parts[static_cast<int>(Slot::kVegetation)];
     const ObjectPart& solid = f.parts[static_cast<int>(Slot::kSolid)];
     float top = -std::numeric_limits<float>::infinity();

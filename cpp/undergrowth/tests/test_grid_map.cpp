@@ -341,6 +341,36 @@ TEST(GridMapGrouping, AnOverhangStartingAtTheTopOfABushIsTheBushsFringe) {
     EXPECT_EQ(SummaryAt(m, 3.1, 2.1).type, Obstacle::kOverhanging);
 }
 
+TEST(GridMapGrouping, ALowBranchOverTallGrassIsNotTheGrasssTop) {
+    // Tall grass 0.6 m under a branch at 0.9-1.0 m: some scans joined branch returns to the
+    // grass (VEGETATION at 0.95 m, lifting the grass's top to the branch), others saw the
+    // branch alone, OVERHANGING. Thin and called critical by all its scans: a branch.
+    auto field = [](int votes, double top) {
+        GridMap m{Config()};
+        m.Recentre(0.5, 0.5);
+        FrameBuilder grass;
+        grass.Ground(2.1, 2.1)
+            .Object(2.1, 2.1, 0.6, Obstacle::kVegetation, 0)
+            .Object(2.1, 2.1, 0.95, Obstacle::kVegetation, 0);
+        m.Insert(grass.Frame());
+        for (int k = 0; k < votes; ++k) {
+            FrameBuilder branch;
+            branch.stamp = 0.1 * (k + 1);
+            branch.Object(2.1, 2.1, 0.9, Obstacle::kOverhanging, 1)
+                .Object(2.1, 2.1, top, Obstacle::kOverhanging, 1);
+            m.Insert(branch.Frame());
+        }
+        return SummaryAt(m, 2.1, 2.1).type;
+    };
+    const int votes = Config().map.branch_votes;
+    EXPECT_EQ(field((votes + 1) / 2, 1.0), Obstacle::kOverhanging);  // 2 returns a scan
+    // One scan's two returns: too few votes for a branch, it rests on the grass (a bush's
+    // fringe, above).
+    EXPECT_EQ(field(1, 1.0), Obstacle::kVegetation);
+    // Thicker than a branch (0.9-1.5 m): the top of what stands below.
+    EXPECT_EQ(field(votes, 1.5), Obstacle::kVegetation);
+}
+
 TEST(GridMapGrouping, PartsReadOverTheGroundAsNowKnown) {
     // A scan from afar put its surface 0.8 m too high under a canopy: the canopy's underside
     // at 2.2 m came out 1.4 m over that surface, below the robot, and INSURMOUNTABLE (one
