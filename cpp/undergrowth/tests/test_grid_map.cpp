@@ -341,7 +341,7 @@ TEST(GridMapGrouping, AnOverhangStartingAtTheTopOfABushIsTheBushsFringe) {
     EXPECT_EQ(SummaryAt(m, 3.1, 2.1).type, Obstacle::kOverhanging);
 }
 
-TEST(GridMapGrouping, ALowBranchOverTallGrassIsNotTheGrasssTop) {
+TEST(GridMapGrouping, ALowBranchOverTallGrassIsNotTheGrassTop) {
     // Tall grass 0.6 m under a branch at 0.9-1.0 m: some scans joined branch returns to the
     // grass (VEGETATION at 0.95 m, lifting the grass's top to the branch), others saw the
     // branch alone, OVERHANGING. Thin and called critical by all its scans: a branch.
@@ -363,7 +363,8 @@ TEST(GridMapGrouping, ALowBranchOverTallGrassIsNotTheGrasssTop) {
         return SummaryAt(m, 2.1, 2.1).type;
     };
     const int votes = Config().map.branch_votes;
-    EXPECT_EQ(field((votes + 1) / 2, 1.0), Obstacle::kOverhanging);  // 2 returns a scan
+    // Two returns a scan: (votes + 1) / 2 scans give at least `votes` critical returns.
+    EXPECT_EQ(field((votes + 1) / 2, 1.0), Obstacle::kOverhanging);
     // One scan's two returns: too few votes for a branch, it rests on the grass (a bush's
     // fringe, above).
     EXPECT_EQ(field(1, 1.0), Obstacle::kVegetation);
