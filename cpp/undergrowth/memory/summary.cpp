@@ -82,7 +82,7 @@ bool GridMap::RestsOnContact(const Field& f, const ObjectPart& overhang) const {
     if (overhang.critical >= mp.branch_votes &&
         static_cast<double>(overhang.critical) >=
             mp.branch_share * static_cast<double>(overhang.hits) &&
-        Top(f, overhang) - Bottom(f, overhang) <= static_cast<float>(mp.branch_thickness)) {
+        overhang.z_top - overhang.z_bottom <= static_cast<float>(mp.branch_thickness)) {
         return false;
     }
     const ObjectPart& veg = f.parts[static_cast<int>(Slot::kVegetation)];
