@@ -241,6 +241,10 @@ struct ClusterParams {
     double eps_beams = 2.5;       ///< [beam gaps] the radius spans at least this many beam gaps.
     int min_points = 2;           ///< DBSCAN minPts: a lone return is noise (dust, rain).
     double trunk_reach = 0.3;     ///< [m] a tree's low returns this near its trunk are trunk.
+    /// [m] flexible, nothing above it, and topping out less than this over SkyMin: a bush, not
+    /// a tree. 0.3 m admits crowns to 2.3 m on RAVON (the dense bushes of the simulator reach
+    /// 2.05 m); taller flexible structure keeps the paper's tree rule.
+    double bush_above = 0.3;
 
     template <class Self, class F>
     static void Fields(Self& p, F&& f) {
@@ -259,6 +263,13 @@ struct ClusterParams {
                       "a tree cluster's returns below half the vehicle's height farther than this "
                       "along the column from its trunk (its returns above) are ground cover "
                       "chained to the trunk's base, judged as such, not INSURMOUNTABLE"));
+        f(p.bush_above,
+          NonNegative("bush_above", "m",
+                      "a cluster touching ground and SKY is a tree (INSURMOUNTABLE) unless the "
+                      "scan's penetration evidence says it is flexible, its highest return lies "
+                      "less than this above the SKY class's lower bound and no other structure "
+                      "lies above it: a bush just taller than the robot, judged as "
+                      "VEGETATION or TACTILE (0 makes every such cluster a tree)"));
     }
 };
 

@@ -26,6 +26,9 @@ struct ClusterInfo {
     float trunk_max = -1e30F;
     int passed = 0;         // ground returns of beams within the span, beyond its front
     bool permeable = true;  // beam permeability test (or too small to judge)
+    float top = -1e30F;     // [m] highest height over ground of any of its returns
+    float z_max = -1e30F;   // [m] its highest return
+    bool covered = false;   // other structure lies above it (see CoveredAbove)
 };
 
 Obstacle TypeOf(const ClusterInfo& c, std::uint8_t flags, PointClass cls, float s, float height,
@@ -37,13 +40,22 @@ Obstacle TypeOf(const ClusterInfo& c, std::uint8_t flags, PointClass cls, float 
     // to it; they are judged as any structure on the ground below.
     const bool off_trunk = height < a.trunk_from &&
                            (s < c.trunk_min - a.trunk_reach || s > c.trunk_max + a.trunk_reach);
-    if (c.far && c.ground_contact && c.sky && !off_trunk) return Obstacle::kInsurmountable;
+    const bool yields =
+        c.judged > 0 && c.flexible >= a.flexible_share * static_cast<float>(c.judged);
+    const bool flexible = c.permeable && yields;
+    // A bush, not a tree (cluster.bush_above): its returns show penetration (a trunk's do
+    // not), its top lies just over the robot's height, and nothing lies above it (a canopy's
+    // low leaves chained to the scrub beneath keep the tree rule). The beam permeability test
+    // does not judge it: beams aimed above the horizon that pass it find no ground beyond. It
+    // is judged as structure on the ground below: mostly TACTILE, for the bumper to test.
+    const bool bush = a.bush_top > 0.0F && yields && !c.covered && c.top < a.bush_top;
+    if (c.far && c.ground_contact && c.sky && !off_trunk && !bush) {
+        return Obstacle::kInsurmountable;
+    }
     // Standalone or sky-touching: overhanging, unless it reaches below the bumper's top edge,
     // where the bumper meets it and may test it like anything standing on the ground.
     if (c.far && !c.ground_contact && c.d_min > a.bumper_top) return Obstacle::kOverhanging;
     if ((flags & kFlagSolid) != 0) return Obstacle::kTactile;
-    const bool flexible = c.permeable && c.judged > 0 &&
-                          c.flexible >= a.flexible_share * static_cast<float>(c.judged);
     return flexible ? Obstacle::kVegetation : Obstacle::kTactile;
 }
 
@@ -104,6 +116,19 @@ bool ContinuesStructureBelow(const ColumnData& col, const ClusterInfo& c) {
     return false;
 }
 
+// Whether returns of other structure lie above the cluster's highest return, within its
+// extent along the column widened by kNear: beams aimed over it did not pass free.
+bool CoveredAbove(const ColumnData& col, const ClusterInfo& c, std::int32_t id) {
+    constexpr float kNear = 1.0F;  // [m] along the column
+    const auto first = std::lower_bound(col.p.begin(), col.p.end(), c.s_min - kNear,
+                                        [](const PlanePoint& p, float v) { return p.s < v; });
+    for (auto i = static_cast<std::size_t>(first - col.p.begin());
+         i < col.size() && !(col.p[i].s > c.s_max + kNear); ++i) {
+        if (col.cluster[i] != id && col.IsAbove(i) && col.p[i].z > c.z_max) return true;
+    }
+    return false;
+}
+
 // Beam permeability of every cluster spanning at least 4 beams: of the beams aimed within its
 // elevation span, the share that passed it and reached the ground beyond its front (a ground
 // return from such a beam) against those it stopped (its own returns). Grass lets a third
@@ -145,6 +170,8 @@ std::vector<ClusterInfo> Describe(const ColumnData& col, const AnalysisParams& a
     for (std::size_t i = 0; i < col.size(); ++i) {
         if (col.cluster[i] < 0) continue;
         ClusterInfo& c = info[static_cast<std::size_t>(col.cluster[i])];
+        if (std::isfinite(col.height[i])) c.top = std::max(c.top, col.height[i]);
+        c.z_max = std::max(c.z_max, col.p[i].z);
         if (col.cls[i] == PointClass::kSky) {
             c.sky = true;
             continue;
@@ -175,6 +202,12 @@ std::vector<ClusterInfo> Describe(const ColumnData& col, const AnalysisParams& a
         if (ci.far && !ci.ground_contact) {
             ci.ground_contact = RestsOnStructure(col, ci, static_cast<std::int32_t>(c)) ||
                                 ContinuesStructureBelow(col, ci);
+        }
+    }
+    for (std::size_t c = 0; c < info.size(); ++c) {
+        ClusterInfo& ci = info[c];
+        if (a.bush_top > 0.0F && ci.sky && ci.far && ci.top < a.bush_top) {
+            ci.covered = CoveredAbove(col, ci, static_cast<std::int32_t>(c));
         }
     }
     JudgePermeability(col, a, &info);

@@ -43,6 +43,8 @@ AnalysisParams AnalysisParams::From(const Config& c) {
     a.min_points = c.cluster.min_points;
     a.trunk_reach = static_cast<float>(c.cluster.trunk_reach);
     a.trunk_from = static_cast<float>(0.5 * c.vehicle.height);
+    a.bush_top =
+        c.cluster.bush_above > 0.0 ? static_cast<float>(c.SkyMin() + c.cluster.bush_above) : 0.0F;
     a.roughness_ref = static_cast<float>(c.rating.roughness_ref);
     return a;
 }

@@ -46,6 +46,7 @@ struct AnalysisParams {
     int min_points = 2;
     float trunk_reach = 0.3F;  ///< [m]
     float trunk_from = 1.0F;   ///< [m] half the vehicle's height: a tree's returns above are trunk
+    float bush_top = 2.3F;     ///< [m] flexible structure topping out below this is a bush (0: off)
     float roughness_ref = 0.1F;  ///< [m]
 
     static AnalysisParams From(const Config& c);

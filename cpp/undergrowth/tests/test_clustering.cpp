@@ -53,6 +53,39 @@ TEST(Clustering, GrassChainedToATrunksBaseIsNotTheTree) {
     EXPECT_EQ(after, 0);
 }
 
+// A dense bush just taller than the robot touches ground and SKY like a tree; the tree rule
+// made it INSURMOUNTABLE, and the robot stalled beside bushes it could push through. The
+// penetration evidence says it is flexible, its top is seen just over the robot's height and
+// nothing lies above it: a bush (cluster.bush_above). A solid block of the same size stays
+// insurmountable.
+TEST(Clustering, ABushJustTallerThanTheRobotIsNotATree) {
+    Scene2D bush = FlatScene();
+    bush.Volume(6.0, 8.0, 0.0, 2.15, 2.5, 3);  // bush density, top 0.15 m over the robot
+    Config as_tree;
+    as_tree.cluster.bush_above = 0.0;  // every cluster touching ground and SKY is a tree
+    double as_tree_share = 0.0;
+    for (std::uint32_t seed = 1; seed <= 6; ++seed) {
+        const Seen seen = Look(bush, Lms291Beams(), seed);
+        EXPECT_EQ(seen.Share(3, Obstacle::kInsurmountable), 0.0) << "seed " << seed;
+        EXPECT_EQ(seen.CriticalOf(3), 0) << "seed " << seed;
+        as_tree_share +=
+            Look(bush, Lms291Beams(), seed, as_tree).Share(3, Obstacle::kInsurmountable);
+    }
+    EXPECT_GT(as_tree_share, 0.0);  // the scene does reach the tree rule
+    // Under a canopy, with leaves just above it, it may be a crown's low part: a tree.
+    Scene2D under = bush;
+    under.Volume(4.5, 11.0, 2.25, 6.0, 1.5, 5);
+    for (std::uint32_t seed = 1; seed <= 6; ++seed) {
+        const Seen seen = Look(under, Lms291Beams(), seed);
+        EXPECT_GE(seen.Share(3, Obstacle::kInsurmountable), 0.5) << "seed " << seed;
+    }
+    Scene2D block = FlatScene();
+    block.Box(6.0, 8.0, 0.0, 2.15, 3);
+    for (const auto& beams : {Lms291Beams(), Hdl64Beams()}) {
+        EXPECT_GE(Look(block, beams).Share(3, Obstacle::kInsurmountable, 0.4, 1.9), 0.9);
+    }
+}
+
 TEST(Clustering, BranchAtBodyHeightOverhangsAndAboveTheRobotIsHarmless) {
     Scene2D low = FlatScene();
     low.Box(6.0, 6.12, 1.15, 0.12, 6);  // branch crossing at 1.2 m
