@@ -149,7 +149,9 @@ void FlagHoles(ColumnData* col, const AnalysisParams& a) {
         if (col->IsAbove(b)) above_between = true;
         if (!col->IsGroundLevel(b)) continue;
         // The bare-ground gap is never negative, so a gap within d_neg needs no more thought.
-        if (prev >= 0 && !above_between &&
+        // Returns above the ground between (grass, a rock) may cast the gap, a shadow; see
+        // below for the one such gap that is a hole.
+        if (prev >= 0 &&
             col->p[b].s - col->p[static_cast<std::size_t>(prev)].s > a.negative_length) {
             const auto e = static_cast<std::size_t>(prev);
             const PlanePoint edge = col->p[e];
@@ -178,16 +180,31 @@ void FlagHoles(ColumnData* col, const AnalysisParams& a) {
                 // wall seen from afar to lie lower than the approach two lengths back; close
                 // by, where the beams reach deep into the ditch, it still does.)
                 const float seen = LowestBefore(*col, e, 2.0F * a.window_length);
-                if (far.z < level(far.s) - margin && far.z < seen - a.bands.ground_band &&
-                    !ShallowFloor(*col, b, level, a)) {
+                // Behind returns above the ground the gap is a shadow, unless its far return
+                // lies deeper than the wheels step down under both the approach and the
+                // lowest returns before the edge: no shadow reaches below the ground (a ditch
+                // in grass, its floor seen through the grass at the rim). Under the approach
+                // alone is no proof in tall grass, whose surface rides on its tops; under the
+                // returns alone none on a slope down.
+                const bool below_shadow =
+                    far.z < level(far.s) - margin - a.max_step && far.z < seen - a.max_step;
+                if ((!above_between || below_shadow) && far.z < level(far.s) - margin &&
+                    far.z < seen - a.bands.ground_band && !ShallowFloor(*col, b, level, a)) {
                     col->flags[e] |= kFlagNegative;
-                    // The far wall and rim: everything below the approach level just behind.
-                    for (std::size_t m = b; m < n && col->p[m].s <= far.s + a.negative_length;
+                    // The floor, where seen: returns deeper under the approach level than the
+                    // wheels step down, up to a vehicle length on (a ditch in grass, whose
+                    // grass and floor the beams reach behind the rim). Then the far wall and
+                    // rim: everything below the approach level just behind.
+                    float floor_end = far.s;
+                    for (std::size_t m = b; m < n && col->p[m].s <= floor_end + a.negative_length;
                          ++m) {
-                        if (col->cls[m] != PointClass::kSky &&
-                            col->p[m].z < level(col->p[m].s) + a.bands.ground_band) {
-                            col->flags[m] |= kFlagNegative;
+                        if (col->cls[m] == PointClass::kSky) continue;
+                        const float lv = level(col->p[m].s);
+                        if (col->p[m].z < lv - a.max_step &&
+                            col->p[m].s <= far.s + a.window_length) {
+                            floor_end = col->p[m].s;
                         }
+                        if (col->p[m].z < lv + a.bands.ground_band) col->flags[m] |= kFlagNegative;
                     }
                 }
             }

@@ -1,6 +1,7 @@
 // Roughness, negative obstacles and steps (paper Sec. V-C).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "scene_helpers.hpp"
@@ -64,6 +65,65 @@ TEST(Terrain, WideDitchIsNegativeForLineAndMultiBeamScanners) {
         }
         EXPECT_GE(wall, 1);
     }
+}
+
+// A ditch in grass, 1.3 m wide and 0.85 m deep, right ahead: the grass at its rim stands
+// between the rim's last ground return and the floor seen behind it, which made the gap a
+// shadow the grass cast; the far wall then read as a TACTILE rock. No shadow reaches below
+// the ground: a return deeper under the approach than the wheels step down is a hole's
+// floor. Without the ditch, the grass's shadow is no hole.
+TEST(Terrain, DitchInGrassWhoseFloorIsSeenIsNegative) {
+    auto grass = [](Scene2D* scene, bool ditch) {
+        scene->Volume(0.6, 1.5, 0.0, 0.5, 1.0, 2);  // the simulator's grass density
+        if (ditch) scene->Volume(1.5, 2.8, -0.85, -0.35, 1.0, 2);
+        scene->Volume(ditch ? 2.8 : 1.5, 8.0, 0.0, 0.5, 1.0, 2);
+    };
+    Scene2D scene;
+    scene.Terrain({{-3.0, 0.0}, {1.5, 0.0}, {1.5, -0.85}, {2.8, -0.85}, {2.8, 0.0}, {60.0, 0.0}});
+    grass(&scene, true);
+    Scene2D meadow = FlatScene();
+    grass(&meadow, false);
+    // Grass on a 6 degree downhill: the ground ahead lies ever lower than any seen before, but
+    // not under the approach's line.
+    Scene2D downhill;
+    const double fall = std::tan(6.0 * 3.14159265358979 / 180.0);
+    downhill.Terrain({{-3.0, 0.0}, {0.6, 0.0}, {60.0, -fall * 59.4}});
+    for (double s0 = 0.6; s0 < 16.0; s0 += 0.3) {
+        const double z0 = -fall * (s0 + 0.3 - 0.6);
+        downhill.Volume(s0, s0 + 0.3, z0, -fall * (s0 - 0.6) + 0.5, 1.0, 2);
+    }
+    int seen_floor = 0;  // drives whose beams reached the floor through the grass
+    for (std::uint32_t seed = 1; seed <= 12; ++seed) {
+        const Seen seen = Look(scene, Lms291Beams(), seed);
+        int floor = 0;
+        int wall = 0;
+        for (std::size_t i = 0; i < seen.beams.size(); ++i) {
+            const Beam& b = seen.beams[i];
+            const bool negative =
+                seen.result.obstacle[i] == static_cast<std::uint8_t>(Obstacle::kNegative);
+            if (b.tag != 2 && b.z < -0.8) {
+                EXPECT_TRUE(negative) << "floor at " << b.s << " seed " << seed;
+                ++floor;
+            }
+            if (b.tag != 2 && b.s > 2.75 && b.z < -0.05) wall += negative;
+            if (b.s < 1.0) EXPECT_EQ(seen.result.critical[i], 0) << b.s;
+        }
+        if (floor > 0) EXPECT_GE(wall, 5) << "seed " << seed;
+        seen_floor += floor > 0;
+        const Seen flat = Look(meadow, Lms291Beams(), seed);
+        for (std::size_t i = 0; i < flat.beams.size(); ++i) {
+            if (flat.beams[i].s > 6.0) continue;  // (the grass's far end is another matter)
+            EXPECT_NE(flat.result.obstacle[i], static_cast<std::uint8_t>(Obstacle::kNegative))
+                << flat.beams[i].s;
+        }
+        const Seen down = Look(downhill, Lms291Beams(), seed);
+        for (std::size_t i = 0; i < down.beams.size(); ++i) {
+            if (down.beams[i].s > 10.0) continue;  // (farther, see the README's weak spots)
+            EXPECT_NE(down.result.obstacle[i], static_cast<std::uint8_t>(Obstacle::kNegative))
+                << "downhill " << down.beams[i].s << " seed " << seed;
+        }
+    }
+    EXPECT_GE(seen_floor, 2);
 }
 
 TEST(Terrain, VisibleFloorOfAShallowWideDipIsGround) {
