@@ -118,7 +118,7 @@ TEST(Terrain, DitchInGrassWhoseFloorIsSeenIsNegative) {
         }
         const Seen down = Look(downhill, Lms291Beams(), seed);
         for (std::size_t i = 0; i < down.beams.size(); ++i) {
-            if (down.beams[i].s > 10.0) continue;  // (farther, see the README's weak spots)
+            if (down.beams[i].s > 10.0) continue;  // (farther: docs/control.md, weak spots)
             EXPECT_NE(down.result.obstacle[i], static_cast<std::uint8_t>(Obstacle::kNegative))
                 << "downhill " << down.beams[i].s << " seed " << seed;
         }
