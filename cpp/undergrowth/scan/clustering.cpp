@@ -44,10 +44,10 @@ Obstacle TypeOf(const ClusterInfo& c, std::uint8_t flags, PointClass cls, float 
         c.judged > 0 && c.flexible >= a.flexible_share * static_cast<float>(c.judged);
     const bool flexible = c.permeable && yields;
     // A bush, not a tree (cluster.bush_above): its returns show penetration (a trunk's do
-    // not), its top lies just over the robot's height, and nothing lies above it (a canopy's
-    // low leaves chained to the scrub beneath keep the tree rule). The beam permeability test
-    // does not judge it: beams aimed above the horizon that pass it find no ground beyond. It
-    // is judged as structure on the ground below: mostly TACTILE, for the bumper to test.
+    // not), its top lies just over the robot's height, and nothing lies above it (leaves of a
+    // canopy over the scrub may be a low crown: they keep the tree rule). The beam
+    // permeability test does not judge it: beams aimed above the horizon that pass it find no
+    // ground beyond. It is judged as structure on the ground: mostly TACTILE, for the bumper.
     const bool bush = a.bush_top > 0.0F && yields && !c.covered && c.top < a.bush_top;
     if (c.far && c.ground_contact && c.sky && !off_trunk && !bush) {
         return Obstacle::kInsurmountable;
