@@ -156,13 +156,23 @@ void FlagHoles(ColumnData* col, const AnalysisParams& a) {
             const auto e = static_cast<std::size_t>(prev);
             const PlanePoint edge = col->p[e];
             const PlanePoint far = col->p[b];
+            // The lowest returns the beams reached before the edge, over two vehicle lengths
+            // (see below). Behind returns above the ground the gap is a shadow, unless its far
+            // return lies deeper than the wheels step down under both these returns and the
+            // approach (below): no shadow reaches below the ground (a ditch in grass, its floor
+            // seen through the grass at the rim). Under the approach alone is no proof in tall
+            // grass, whose surface rides on its tops; under the returns alone none on a slope
+            // down.
+            const float reach_back = 2.0F * a.window_length;
+            const bool shadow =
+                above_between && !(far.z < LowestBefore(*col, e, reach_back) - a.max_step);
             const float expected = col->BareGap(edge.s, col->sensor_z - edge.z);
             // The return behind the gap must come from a higher beam than the edge's: that beam
             // passed over the edge and went down. A lower beam went through the edge instead
             // (grass tops seen as surface, penetrated by the beams beneath).
             const float e_edge = col->Elevation(e);
             const bool over_edge = col->Elevation(b) > e_edge + 0.5F * col->SpacingAt(e_edge);
-            if (far.s - edge.s - expected > a.negative_length && over_edge &&
+            if (!shadow && far.s - edge.s - expected > a.negative_length && over_edge &&
                 HasApproach(*col, e, a) &&
                 col->SurfaceSeen(e, 0.5F * a.window_length, 0.0F, 1.0F + a.shadow_tolerance,
                                  static_cast<float>(a.search.d_min))) {
@@ -174,21 +184,14 @@ void FlagHoles(ColumnData* col, const AnalysisParams& a) {
                 auto level = [&ap, &edge](float s) {
                     return std::min(edge.z, ap.line.a + ap.line.b * s);
                 };
-                // And deeper than the beams already reached before the edge, over two vehicle
-                // lengths: behind grass tops the far return lies on or in the grass, no lower
-                // than the ground seen through it. (On a slope up to a ditch this asks a far
-                // wall seen from afar to lie lower than the approach two lengths back; close
-                // by, where the beams reach deep into the ditch, it still does.)
-                const float seen = LowestBefore(*col, e, 2.0F * a.window_length);
-                // Behind returns above the ground the gap is a shadow, unless its far return
-                // lies deeper than the wheels step down under both the approach and the
-                // lowest returns before the edge: no shadow reaches below the ground (a ditch
-                // in grass, its floor seen through the grass at the rim). Under the approach
-                // alone is no proof in tall grass, whose surface rides on its tops; under the
-                // returns alone none on a slope down.
-                const bool below_shadow =
-                    far.z < level(far.s) - margin - a.max_step && far.z < seen - a.max_step;
-                if ((!above_between || below_shadow) && far.z < level(far.s) - margin &&
+                // And deeper than the beams already reached before the edge: behind grass tops
+                // the far return lies on or in the grass, no lower than the ground seen through
+                // it. (On a slope up to a ditch this asks a far wall seen from afar to lie lower
+                // than the approach two lengths back; close by, where the beams reach deep into
+                // the ditch, it still does.)
+                const float seen = LowestBefore(*col, e, reach_back);
+                const float below = level(far.s) - margin;
+                if ((!above_between || far.z < below - a.max_step) && far.z < below &&
                     far.z < seen - a.bands.ground_band && !ShallowFloor(*col, b, level, a)) {
                     col->flags[e] |= kFlagNegative;
                     // The floor, where seen: returns deeper under the approach level than the
