@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -210,6 +211,23 @@ def test_eval_on_two_real_frames_end_to_end(tmp_path, shared_data):
     rows = (out / "per_frame.csv").read_text().splitlines()
     assert len(rows) == 1 + 2 * len(systems)
     assert not list(tmp_path.glob("*.incomplete"))
+
+
+def test_kitti_walls_stay_solid_with_the_bush_rule(tmp_path, shared_data):
+    """The bush rule (a penetrable cluster just over the robot's height is no tree) judges
+    single vertical scans only: on SemanticKITTI's ring-scanner frames it took buildings' walls
+    for bushes and cut the solid recall from 0.62 to 0.33 (2026-12-18). With the rule on and
+    off the scores must be the same."""
+    seq = str(shared_data / "semantickitti/sequences/00")
+    off = tmp_path / "off.yaml"
+    kitti = Path(ug.__file__).parent / "presets" / "kitti.yaml"
+    off.write_text(kitti.read_text() + "\ncluster:\n  bush_above: 0.0\n")
+    got = {}
+    for name, config in (("on", None), ("off", str(off))):
+        spec = ugeval.source_spec(seq, frames="0:2", systems=("undergrowth",), config=config)
+        got[name] = ugeval.pooled(ugeval.evaluate([spec]))["systems"]["undergrowth"]
+    assert got["on"]["solid_recall"] == pytest.approx(got["off"]["solid_recall"])
+    assert got["on"]["solid_recall"] > 0.55
 
 
 def test_patchwork_is_scored_with_the_same_code(shared_data):

@@ -24,11 +24,12 @@ struct ClusterInfo {
     float e_max = -10.0F;
     float trunk_min = 1e30F;  // [m] extent along the column of its trunk (see TypeOf)
     float trunk_max = -1e30F;
-    int passed = 0;         // ground returns of beams within the span, beyond its front
-    bool permeable = true;  // beam permeability test (or too small to judge)
-    float top = -1e30F;     // [m] highest height over ground of any of its returns
-    float z_max = -1e30F;   // [m] its highest return
-    bool covered = false;   // other structure lies above it (see CoveredAbove)
+    int passed = 0;            // ground returns of beams within the span, beyond its front
+    bool permeable = true;     // beam permeability test (or too small to judge)
+    float top = -1e30F;        // [m] highest height over ground of any of its returns
+    float z_max = -1e30F;      // [m] its highest return
+    bool covered = false;      // other structure lies above it (see CoveredAbove)
+    bool bush_shaped = false;  // the bush rule may judge it: see TypeOf and Describe
 };
 
 Obstacle TypeOf(const ClusterInfo& c, std::uint8_t flags, PointClass cls, float s, float height,
@@ -48,7 +49,7 @@ Obstacle TypeOf(const ClusterInfo& c, std::uint8_t flags, PointClass cls, float 
     // canopy over the scrub may be a low crown: they keep the tree rule). The beam
     // permeability test does not judge it: beams aimed above the horizon that pass it find no
     // ground beyond. It is judged as structure on the ground: mostly TACTILE, for the bumper.
-    const bool bush = a.bush_top > 0.0F && yields && !c.covered && c.top < a.bush_top;
+    const bool bush = c.bush_shaped && yields;
     if (c.far && c.ground_contact && c.sky && !off_trunk && !bush) {
         return Obstacle::kInsurmountable;
     }
@@ -206,8 +207,13 @@ std::vector<ClusterInfo> Describe(const ColumnData& col, const AnalysisParams& a
     }
     for (std::size_t c = 0; c < info.size(); ++c) {
         ClusterInfo& ci = info[c];
-        if (a.bush_top > 0.0F && ci.sky && ci.far && ci.top < a.bush_top) {
+        // The bush rule judges single vertical scans only. In a ring scanner's frame the
+        // returns of an oblique wall spread along the column as a bush's do, and show the same
+        // penetration: on SemanticKITTI the rule took buildings' walls up to 2.2 m for bushes
+        // (solid recall 61.7 % -> 33.1 %), so there the paper's tree rule stands.
+        if (a.bush_top > 0.0F && !col.ring_frame && ci.sky && ci.far && ci.top < a.bush_top) {
             ci.covered = CoveredAbove(col, ci, static_cast<std::int32_t>(c));
+            ci.bush_shaped = !ci.covered;
         }
     }
     JudgePermeability(col, a, &info);

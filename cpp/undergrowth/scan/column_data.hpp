@@ -78,7 +78,10 @@ struct ColumnData {
     std::vector<float> rating;
     GroundProfile profile;
     std::vector<RoughnessWindow> windows;
-    float top_elevation = 0.0F;         ///< [rad] the highest return's, by ResetPerPoint
+    float top_elevation = 0.0F;  ///< [rad] the highest return's, by ResetPerPoint
+    /// One of a ring scanner's columns (a frame of at least ScanAnalyzer::kRingColumns of
+    /// them), not a single vertical scan; set by the analyzer.
+    bool ring_frame = false;
     std::vector<float> scratch;         ///< reused by stages
     std::vector<float> sort_scratch;    ///< reused by the radix sorts
     std::vector<float> beam_elevation;  ///< [rad] distinct return elevations, ascending

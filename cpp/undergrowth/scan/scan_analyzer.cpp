@@ -86,6 +86,7 @@ ScanResult ScanAnalyzer::AnalyzeCloud(const PointsView& points, const Vec3& sens
 void ScanAnalyzer::AnalyzeScan(const PointsView& points, const Vec3& sensor, ScanResult* out) {
     RequireFinite(sensor, "sensor");
     Gather(points, sensor, nullptr, /*single_column=*/true, out);
+    ring_frame_ = false;
     if (gathered_.empty()) return;
     AnalyzeColumn(gathered_.data(), gathered_.data() + gathered_.size(), sensor,
                   DirectionFrom::kPoints, out);
@@ -102,6 +103,7 @@ void ScanAnalyzer::AnalyzeCloud(const PointsView& points, const Vec3& sensor,
     Gather(points, sensor, columns, /*single_column=*/false, out);
     const DirectionFrom how =
         columns != nullptr ? DirectionFrom::kPoints : DirectionFrom::kBinCentre;
+    ring_frame_ = group_begin_.size() > kRingColumns;  // (it holds the groups' ends too)
     for (std::size_t g = 0; g + 1 < group_begin_.size(); ++g) {
         AnalyzeColumn(grouped_.data() + group_begin_[g], grouped_.data() + group_begin_[g + 1],
                       sensor, how, out);
@@ -258,6 +260,7 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
         sorted_elevation_[i] = arrival_elevation_[static_cast<std::size_t>(sorted_[i].index)];
     }
     col.ResetPerPoint(sorted_elevation_.data());
+    col.ring_frame = ring_frame_;
     col.beam_elevation.clear();
     col.beam_gap.clear();
     col.beam_spacing = params_.beam_spacing > 0.0F ? params_.beam_spacing

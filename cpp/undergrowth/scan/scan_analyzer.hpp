@@ -24,6 +24,10 @@ namespace undergrowth::scan {
 /// therefore not safe to share one analyzer between threads (make one per thread).
 class ScanAnalyzer {
 public:
+    /// A frame of more columns than this is a ring scanner's (ColumnData::ring_frame): a
+    /// panned line scanner's vertical scans come one at a time, or a few binned together.
+    static constexpr std::size_t kRingColumns = 8;
+
     /// Throws std::invalid_argument naming the first invalid field.
     explicit ScanAnalyzer(const Config& config);
 
@@ -86,6 +90,7 @@ private:
     RepresentativeScratch rep_scratch_;
     ColumnData col_;
     std::int32_t next_cluster_ = 0;
+    bool ring_frame_ = false;  // ColumnData::ring_frame
 };
 
 }  // namespace undergrowth::scan

@@ -86,6 +86,56 @@ TEST(Clustering, ABushJustTallerThanTheRobotIsNotATree) {
     }
 }
 
+// The bush rule judges single vertical scans only: in a ring scanner's frame of many columns
+// (oblique walls show the same penetration there) the same bush stays a tree, in every column,
+// exactly as with the rule off.
+TEST(Clustering, TheBushRuleLeavesRingScannerFramesToTheTreeRule) {
+    Scene2D bush = FlatScene();
+    bush.Volume(6.0, 8.0, 0.0, 2.15, 2.5, 3);
+    Config off;
+    off.cluster.bush_above = 0.0;
+    constexpr int kColumns = static_cast<int>(scan::ScanAnalyzer::kRingColumns) + 4;
+    for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+        std::vector<Beam> beams;
+        std::vector<double> xyz;
+        std::vector<std::int32_t> column;
+        std::mt19937 rng(seed);
+        for (int c = 0; c < kColumns; ++c) {
+            std::vector<Beam> one;
+            for (double e : Lms291Beams()) {
+                const auto hit = bush.Cast(kMountZ, e, e, 1.0, 40.0, rng());
+                one.insert(one.end(), hit.begin(), hit.end());
+            }
+            const auto part = ToXyz(one, kMountX, 0.01 * c);
+            xyz.insert(xyz.end(), part.begin(), part.end());
+            beams.insert(beams.end(), one.begin(), one.end());
+            column.insert(column.end(), one.size(), c);
+        }
+        const ColumnsView ids{column.data(), column.size(), 1};
+        const PointsView points = PointsView::Of(xyz.data(), beams.size());
+        const Vec3 sensor{kMountX, 0, kMountZ};
+        scan::ScanAnalyzer with_rule{Config()};
+        scan::ScanAnalyzer without{off};
+        const scan::ScanResult ring = with_rule.AnalyzeCloud(points, sensor, &ids);
+        const scan::ScanResult tree = without.AnalyzeCloud(points, sensor, &ids);
+        int insurmountable = 0;
+        for (std::size_t i = 0; i < beams.size(); ++i) {
+            ASSERT_EQ(ring.obstacle[i], tree.obstacle[i]) << "seed " << seed << ", point " << i;
+            insurmountable +=
+                beams[i].tag == 3 &&
+                ring.obstacle[i] == static_cast<std::uint8_t>(Obstacle::kInsurmountable);
+        }
+        EXPECT_GT(insurmountable, 0) << "seed " << seed;  // the tree rule does fire
+        // one of those columns alone, a single vertical scan, is a bush
+        const auto first = std::find(column.begin(), column.end(), 1) - column.begin();
+        const scan::ScanResult single =
+            scan::ScanAnalyzer{Config()}.AnalyzeScan(PointsView::Of(xyz.data(), first), sensor);
+        for (std::size_t i = 0; i < static_cast<std::size_t>(first); ++i) {
+            EXPECT_NE(single.obstacle[i], static_cast<std::uint8_t>(Obstacle::kInsurmountable));
+        }
+    }
+}
+
 TEST(Clustering, BranchAtBodyHeightOverhangsAndAboveTheRobotIsHarmless) {
     Scene2D low = FlatScene();
     low.Box(6.0, 6.12, 1.15, 0.12, 6);  // branch crossing at 1.2 m
