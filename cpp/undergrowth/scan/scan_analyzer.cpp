@@ -152,53 +152,46 @@ void ScanAnalyzer::Gather(const PointsView& points, const Vec3& sensor, const Co
         });
         return;
     }
-    // Pass 1: which points are usable, their keys and the key range.
-    keys_.resize(n);
-    usable_.resize(n);
+    // Pass 1: the usable points with their keys, in input order, and the key range. The one
+    // pass over the input: the grouping below reads only the (fewer) usable points.
+    if (staged_.size() < n) staged_.resize(n);  // only grows: no clearing per call
     std::size_t kept = 0;
     std::int32_t lo = std::numeric_limits<std::int32_t>::max();
     std::int32_t hi = std::numeric_limits<std::int32_t>::min();
     VisitPoints(points, [&](std::size_t i, double x, double y, double z) {
-        const bool ok = usable(x, y, z);
-        usable_[i] = ok ? 1 : 0;
-        if (!ok) return;
+        if (!usable(x, y, z)) return;
         const std::int32_t key = key_of(i, x, y);
-        keys_[i] = key;
+        staged_[kept++] = gathered(i, x, y, z, key);
         lo = std::min(lo, key);
         hi = std::max(hi, key);
-        ++kept;
     });
+    const Gathered* const staged = staged_.data();
     group_begin_.clear();
     grouped_.resize(kept);
     if (kept == 0) {
         group_begin_.push_back(0);
         return;
     }
-    // Pass 2: a counting sort by key straight into grouped_ (stable: input order inside a
-    // group), or, for sparse keys over a wide range, a stable sort.
+    // Pass 2: a counting sort by key into grouped_ (stable: input order inside a group), or,
+    // for sparse keys over a wide range, a stable sort.
     const auto range = static_cast<std::size_t>(static_cast<std::int64_t>(hi) - lo + 1);
     if (range <= std::max<std::size_t>(4 * kept, 1U << 16U)) {
         count_.assign(range + 1, 0);
-        for (std::size_t i = 0; i < n; ++i) {
-            if (usable_[i]) ++count_[static_cast<std::size_t>(keys_[i] - lo) + 1];
+        for (std::size_t k = 0; k < kept; ++k) {
+            ++count_[static_cast<std::size_t>(staged[k].key - lo) + 1];
         }
         for (std::size_t k = 1; k <= range; ++k) count_[k] += count_[k - 1];
         for (std::size_t k = 0; k < range; ++k) {
             if (count_[k + 1] > count_[k]) group_begin_.push_back(count_[k]);
         }
-        VisitPoints(points, [&](std::size_t i, double x, double y, double z) {
-            if (!usable_[i]) return;
-            grouped_[count_[static_cast<std::size_t>(keys_[i] - lo)]++] =
-                gathered(i, x, y, z, keys_[i]);
-        });
+        for (std::size_t k = 0; k < kept; ++k) {
+            grouped_[count_[static_cast<std::size_t>(staged[k].key - lo)]++] = staged[k];
+        }
     } else {
-        std::size_t k = 0;
-        VisitPoints(points, [&](std::size_t i, double x, double y, double z) {
-            if (usable_[i]) grouped_[k++] = gathered(i, x, y, z, keys_[i]);
-        });
+        std::copy(staged, staged + kept, grouped_.begin());
         std::stable_sort(grouped_.begin(), grouped_.end(),
                          [](const Gathered& a, const Gathered& b) { return a.key < b.key; });
-        for (k = 0; k < grouped_.size(); ++k) {
+        for (std::size_t k = 0; k < grouped_.size(); ++k) {
             if (k == 0 || grouped_[k].key != grouped_[k - 1].key) group_begin_.push_back(k);
         }
     }

@@ -70,10 +70,9 @@ private:
     std::int32_t azimuth_bins_ = 720;
 
     // Scratch, reused between calls.
-    std::vector<Gathered> gathered_;
-    std::vector<Gathered> grouped_;  // by column key (AnalyzeCloud)
-    std::vector<std::int32_t> keys_;
-    std::vector<std::uint8_t> usable_;
+    std::vector<Gathered> gathered_;  // the usable points (AnalyzeScan)
+    std::vector<Gathered> staged_;    // the usable points in input order (AnalyzeCloud)
+    std::vector<Gathered> grouped_;   // by column key (AnalyzeCloud)
     std::vector<std::size_t> count_;
     std::vector<std::size_t> group_begin_;
     std::vector<Sorted> sorted_;
