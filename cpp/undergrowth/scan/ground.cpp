@@ -184,14 +184,6 @@ void DropFloatingRepresentatives(const PlanePoint* points, std::size_t n, float 
     reps->resize(kept);
 }
 
-PointClass ClassOfHeight(float d, const ClassBands& bands) {
-    if (d < -bands.ground_band) return PointClass::kBeneathGround;
-    if (d <= bands.ground_band) return PointClass::kGround;
-    if (d <= bands.near_max) return PointClass::kNearGround;
-    if (d <= bands.sky_min) return PointClass::kFarGround;
-    return PointClass::kSky;
-}
-
 void GroundProfile::Reset(PlanePoint gr0) {
     nodes_.clear();
     points_.clear();

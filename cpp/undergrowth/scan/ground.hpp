@@ -76,8 +76,15 @@ struct ClassBands {
     float extrapolation = 1.0F;  ///< [m] validity of the surface beyond its end nodes.
 };
 
-/// Class of a point at height `d` [m] over the surface (d finite).
-PointClass ClassOfHeight(float d, const ClassBands& bands);
+/// Class of a point at height `d` [m] over the surface (d finite). Inline: ClassifyColumn
+/// calls it for every point, more than once per column.
+inline PointClass ClassOfHeight(float d, const ClassBands& bands) {
+    if (d < -bands.ground_band) return PointClass::kBeneathGround;
+    if (d <= bands.ground_band) return PointClass::kGround;
+    if (d <= bands.near_max) return PointClass::kNearGround;
+    if (d <= bands.sky_min) return PointClass::kFarGround;
+    return PointClass::kSky;
+}
 
 /// The surface as a polyline through gr_0 and the representatives, strictly increasing in s.
 /// Before the first node the surface is level with gr_0 (the wheels' contact plane); past the
