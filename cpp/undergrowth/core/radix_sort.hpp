@@ -111,9 +111,7 @@ void QuantisedSortBy(std::vector<T>* v, std::vector<T>* tmp, Value value, Less l
     if (n < 256) {
         // One stable counting pass over about 2n quanta (a map column of a ring scanner, some
         // 60 returns): the histogram's fixed cost dominates at these sizes.
-        unsigned bits = 1;
-        while ((std::size_t{1} << bits) < 2 * n) ++bits;  // at most 512 (n < 256)
-        const std::size_t bins = std::size_t{1} << bits;
+        const std::size_t bins = 2 * n;  // at most 510 (n < 256); a power of two buys nothing
         const float top = static_cast<float>(bins - 1);
         const float scale = static_cast<float>(static_cast<double>(bins - 1) / range) * 0.99999F;
         std::array<std::uint32_t, 512> count;  // NOLINT: the first `bins` are cleared
