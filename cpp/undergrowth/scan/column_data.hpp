@@ -95,7 +95,7 @@ struct ColumnData {
     std::vector<std::uint32_t> ground_scratch;  ///< GROUND points' indices (cluster contacts)
     std::vector<std::uint8_t> byte_scratch;
     std::vector<Radius> radius;  ///< per point, set by RangeDbscan
-    std::vector<float> slope;    ///< per point, the surface's rise over run at it (RatePoints)
+    std::vector<float> slope;    ///< the surface's rise over run at GROUND points (RatePoints)
 
     std::size_t size() const { return p.size(); }
     /// Sizes the per-point vectors for p.size() points, clears their contents and computes the

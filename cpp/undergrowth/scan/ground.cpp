@@ -229,9 +229,11 @@ float GroundProfile::SlopeAt(float s) const {
     return (b.z - a.z) / (b.s - a.s);
 }
 
-void GroundProfile::SlopesAlong(const PlanePoint* points, std::size_t n, float* slope) const {
+void GroundProfile::SlopesAlong(const PlanePoint* points, std::size_t n, float* slope,
+                                const PointClass* only) const {
     std::size_t k = 0;  // SegmentAt's segment: nodes_[k].s <= s < nodes_[k + 1].s, clamped
     for (std::size_t i = 0; i < n; ++i) {
+        if (only != nullptr && only[i] != PointClass::kGround) continue;
         const float s = points[i].s;
         if (nodes_.size() < 2 || s < nodes_.front().s) {
             slope[i] = 0.0F;

@@ -110,8 +110,10 @@ public:
     std::size_t SegmentAt(float s) const;
     /// Rise over run of the surface at s (0 where it is a single node).
     float SlopeAt(float s) const;
-    /// SlopeAt(points[i].s) for n points sorted by s, by one sweep along the nodes.
-    void SlopesAlong(const PlanePoint* points, std::size_t n, float* slope) const;
+    /// SlopeAt(points[i].s) for n points sorted by s, by one sweep along the nodes; given
+    /// `only`, just where only[i] is GROUND (the rest of `slope` is left as it was).
+    void SlopesAlong(const PlanePoint* points, std::size_t n, float* slope,
+                     const PointClass* only = nullptr) const;
 
 private:
     std::vector<PlanePoint> nodes_;

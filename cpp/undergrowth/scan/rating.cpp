@@ -19,8 +19,9 @@ void RatePoints(ColumnData* col, const AnalysisParams& a) {
             t = std::max(t, col->height[i]);
         }
     }
+    // Slopes only at GROUND points: no other is rated by it or reports it (local_slope).
     col->slope.resize(n);
-    col->profile.SlopesAlong(col->p.data(), n, col->slope.data());
+    col->profile.SlopesAlong(col->p.data(), n, col->slope.data(), col->cls.data());
     for (std::size_t i = 0; i < n; ++i) {
         const Obstacle o = col->obstacle[i];
         float r = 0.0F;
