@@ -59,6 +59,7 @@ void ColumnData::ResetPerPoint(const float* elevations) {
     obstacle.assign(n, Obstacle::kNone);
     rating.assign(n, 0.0F);
     windows.clear();
+    arrival.clear();
     elevation.resize(n);
     top_elevation = -std::numeric_limits<float>::infinity();
     for (std::size_t i = 0; i < n; ++i) {

@@ -95,7 +95,14 @@ struct ColumnData {
     std::vector<std::uint32_t> ground_scratch;  ///< GROUND points' indices (cluster contacts)
     std::vector<std::uint8_t> byte_scratch;
     std::vector<Radius> radius;  ///< per point, set by RangeDbscan
-    std::vector<float> slope;    ///< the surface's rise over run at GROUND points (RatePoints)
+    /// The points' indices in the order the sensor delivered them (set by the caller after
+    /// ResetPerPoint, which empties it; empty where not known). A ring scanner delivers a
+    /// column beam by beam: nearly ordered by elevation, so sorting by it costs about a pass.
+    std::vector<std::uint32_t> arrival;
+    std::vector<std::uint32_t> member_scratch;  ///< reused by RangeDbscan
+    std::vector<std::uint64_t> key_scratch;     ///< reused by RangeDbscan
+    std::vector<std::uint64_t> key_sort_scratch;
+    std::vector<float> slope;  ///< the surface's rise over run at GROUND points (RatePoints)
 
     std::size_t size() const { return p.size(); }
     /// Sizes the per-point vectors for p.size() points, clears their contents and computes the
@@ -133,6 +140,27 @@ struct ColumnData {
         return cls[i] == PointClass::kNearGround || cls[i] == PointClass::kFarGround ||
                cls[i] == PointClass::kSky;
     }
+};
+
+/// SpacingAt for elevations that ascend from call to call (a column's points in order of
+/// elevation): the same values by one sweep along the beams instead of a look-up per call.
+class SpacingSweep {
+public:
+    explicit SpacingSweep(const ColumnData& col) : col_(col) {}
+    float At(float elevation) {
+        const std::vector<float>& beams = col_.beam_elevation;
+        if (beams.empty()) return col_.beam_spacing;
+        while (next_ < beams.size() && beams[next_] < elevation) ++next_;  // lower_bound
+        std::size_t k = next_;
+        if (k == beams.size() || (k > 0 && elevation - beams[k - 1] < beams[k] - elevation)) {
+            --k;
+        }
+        return col_.beam_gap[k];
+    }
+
+private:
+    const ColumnData& col_;
+    std::size_t next_ = 0;  // std::lower_bound of the last elevation asked
 };
 
 /// Median elevation step between the column's returns [rad], ignoring near-equal elevations

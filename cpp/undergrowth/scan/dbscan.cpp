@@ -89,31 +89,65 @@ struct Forest {
     void Join(std::uint32_t x, std::uint32_t y) { parent[Find(x)] = Find(y); }
 };
 
-}  // namespace
-
-Radius RadiusOf(const ColumnData& col, std::size_t i, const AnalysisParams& a) {
+// RadiusOf with the beam spacing at the point's elevation given.
+Radius RadiusWith(const ColumnData& col, std::size_t i, const AnalysisParams& a, float spacing) {
     const PlanePoint p = col.p[i];
     const float dz = p.z - col.sensor_z;
     const float r = std::sqrt(p.s * p.s + dz * dz);
-    const float spacing = col.SpacingAt(col.elevation[i]);
     const float eps = std::max(a.eps_min + a.eps_per_metre * r, a.eps_beams * r * spacing);
     return {eps, eps};
 }
 
+}  // namespace
+
+Radius RadiusOf(const ColumnData& col, std::size_t i, const AnalysisParams& a) {
+    return RadiusWith(col, i, a, col.SpacingAt(col.elevation[i]));
+}
+
 namespace {
 
-// Links members hit by neighbouring beams (consecutive in elevation) on a level surface: |dz|
-// within eps and |ds| within 1.2 bare-ground gaps at their height (at most 3 eps). A rock's
-// top or a branch seen at a grazing angle is sampled that sparsely along s.
-void LinkGrazing(ColumnData* col, const std::vector<std::uint32_t>& members, Forest* forest,
-                 std::vector<std::uint8_t>* linked) {
-    std::vector<std::uint32_t>& order = col->queue_scratch;  // member positions by elevation
-    order.resize(members.size());
-    for (std::size_t k = 0; k < members.size(); ++k) order[k] = static_cast<std::uint32_t>(k);
+// The member positions ordered by the members' elevation, ties by position (what a stable sort
+// gives). From the order the points arrived in, where known: a ring scanner's beams come in
+// order, so a budgeted insertion sort of (elevation, position) keys, one integer each, has
+// little to do; past its budget, or without that order, the general sort.
+void ByElevation(ColumnData* col, const std::vector<std::uint32_t>& members,
+                 const std::vector<std::uint32_t>& position, std::vector<std::uint32_t>* order) {
+    const std::size_t n = members.size();
     const std::vector<float>& e = col->elevation;
-    QuantisedSortBy(
-        &order, &col->neighbour_scratch, [&](std::uint32_t x) { return e[members[x]]; },
-        [&](std::uint32_t x, std::uint32_t y) { return e[members[x]] < e[members[y]]; });
+    const auto by_value = [&](std::uint32_t x, std::uint32_t y) {
+        return e[members[x]] < e[members[y]];
+    };
+    order->resize(n);
+    if (col->arrival.size() != col->size()) {
+        for (std::size_t k = 0; k < n; ++k) (*order)[k] = static_cast<std::uint32_t>(k);
+        QuantisedSortBy(
+            order, &col->neighbour_scratch, [&](std::uint32_t x) { return e[members[x]]; },
+            by_value);
+        return;
+    }
+    std::vector<std::uint64_t>& keys = col->key_scratch;
+    keys.resize(n);
+    std::size_t k = 0;
+    for (std::uint32_t i : col->arrival) {
+        if (col->IsAbove(i)) keys[k++] = (std::uint64_t{FloatOrderKey(e[i])} << 32U) | position[i];
+    }
+    const auto less = [](std::uint64_t x, std::uint64_t y) { return x < y; };
+    if (n > 1 && keys.front() > keys.back()) std::reverse(keys.begin(), keys.end());
+    if (!InsertionSort(keys.data(), n, less, 2 * n + 16)) {
+        QuantisedSortBy(
+            &keys, &col->key_sort_scratch,
+            [&](std::uint64_t x) { return e[members[static_cast<std::uint32_t>(x)]]; }, less);
+    }
+    for (k = 0; k < n; ++k) (*order)[k] = static_cast<std::uint32_t>(keys[k]);
+}
+
+// Links members hit by neighbouring beams (consecutive in elevation; `order` holds the member
+// positions by elevation) on a level surface: |dz| within eps and |ds| within 1.2 bare-ground
+// gaps at their height (at most 3 eps). A rock's top or a branch seen at a grazing angle is
+// sampled that sparsely along s.
+void LinkGrazing(ColumnData* col, const std::vector<std::uint32_t>& members,
+                 const std::vector<std::uint32_t>& order, Forest* forest,
+                 std::vector<std::uint8_t>* linked) {
     for (std::size_t k = 1; k < order.size(); ++k) {
         const std::uint32_t u = order[k - 1];
         const std::uint32_t v = order[k];
@@ -329,12 +363,22 @@ int RangeDbscan(ColumnData* col, const AnalysisParams& a, DbscanMethod method) {
     std::vector<std::int32_t>& id = col->cluster;
     std::fill(id.begin(), id.end(), -1);
     col->radius.resize(col->size());
-    std::vector<std::uint32_t>& members = col->index_scratch;  // above-ground points, by s
+    std::vector<std::uint32_t>& members = col->index_scratch;    // above-ground points, by s
+    std::vector<std::uint32_t>& position = col->member_scratch;  // of each among the members
     members.clear();
+    position.resize(col->size());
     for (std::size_t i = 0; i < col->size(); ++i) {
         if (!col->IsAbove(i)) continue;
+        position[i] = static_cast<std::uint32_t>(members.size());
         members.push_back(static_cast<std::uint32_t>(i));
-        col->radius[i] = RadiusOf(*col, i, a);
+    }
+    // The radii by ascending elevation: SpacingAt's look-ups become one sweep along the beams.
+    std::vector<std::uint32_t>& order = col->queue_scratch;  // member positions by elevation
+    ByElevation(col, members, position, &order);
+    SpacingSweep spacing(*col);
+    for (std::uint32_t m : order) {
+        const std::uint32_t i = members[m];
+        col->radius[i] = RadiusWith(*col, i, a, spacing.At(col->elevation[i]));
     }
     const std::size_t n = members.size();
     Forest forest;
@@ -344,7 +388,7 @@ int RangeDbscan(ColumnData* col, const AnalysisParams& a, DbscanMethod method) {
     thread_local CellLinker linker;
     if (method == DbscanMethod::kAuto && a.min_points <= 2 &&
         linker.Link(*col, members, &forest, &linked)) {
-        LinkGrazing(col, members, &forest, &linked);
+        LinkGrazing(col, members, order, &forest, &linked);
         return Number(members, &forest, linked, &id);
     }
     StripIndex index;
@@ -366,7 +410,7 @@ int RangeDbscan(ColumnData* col, const AnalysisParams& a, DbscanMethod method) {
             linked[m] = linked[k] = 1;
         });
     }
-    LinkGrazing(col, members, &forest, &linked);
+    LinkGrazing(col, members, order, &forest, &linked);
     return Number(members, &forest, linked, &id);
 }
 

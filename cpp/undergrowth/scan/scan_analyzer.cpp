@@ -251,6 +251,10 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
         sorted_elevation_[i] = arrival_elevation_[static_cast<std::size_t>(sorted_[i].index)];
     }
     col.ResetPerPoint(sorted_elevation_.data());
+    col.arrival.resize(n);  // for the stages that sort points by elevation
+    for (std::size_t i = 0; i < n; ++i) {
+        col.arrival[static_cast<std::size_t>(sorted_[i].index)] = static_cast<std::uint32_t>(i);
+    }
     col.beam_elevation.clear();
     col.beam_gap.clear();
     col.beam_spacing = params_.beam_spacing > 0.0F ? params_.beam_spacing

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <set>
 #include <vector>
@@ -215,6 +216,54 @@ TEST(Dbscan, CellLinkingEqualsThePairwiseScan) {
         ASSERT_EQ(fast, slow) << "trial " << trial;
         ASSERT_EQ(fast_id, col.cluster) << "trial " << trial;
         if (trial == 0) EXPECT_GT(fast, 0);
+    }
+}
+
+// The order the points arrived in only speeds up the sort by elevation: radii and clusters
+// are bit for bit those without it, whatever the order (beams top down, bottom up, shuffled)
+// and with returns of equal elevation (which keep the s order).
+TEST(Dbscan, ArrivalOrderGivesTheSameRadiiAndClusters) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(0.0F, 1.0F);
+    const auto a = scan::AnalysisParams::From(Config());
+    for (int trial = 0; trial < 200; ++trial) {
+        scan::ColumnData col;
+        col.sensor_z = 1.0F + 1.5F * u(rng);
+        std::vector<PlanePoint> p;
+        const int beams = 8 + static_cast<int>(u(rng) * 56);
+        float e = -0.4F;
+        for (int k = 0; k < beams; ++k) {
+            e += 0.003F + 0.01F * u(rng);
+            const float s = 1.0F + 25.0F * u(rng);
+            p.push_back({s, col.sensor_z + s * std::tan(e)});
+            if (u(rng) < 0.2F) p.push_back(p.back());  // the same return twice
+        }
+        std::vector<PlanePoint> sorted = p;
+        std::stable_sort(sorted.begin(), sorted.end(),
+                         [](const PlanePoint& x, const PlanePoint& y) { return x.s < y.s; });
+        col.p = sorted;
+        col.ResetPerPoint();
+        scan::EstimateBeamSpacing(&col, 0.01F);
+        for (auto& c : col.cls) c = u(rng) < 0.8F ? PointClass::kFarGround : PointClass::kGround;
+        const int want = scan::RangeDbscan(&col, a);
+        const std::vector<std::int32_t> want_id = col.cluster;
+        const std::vector<scan::Radius> want_radius = col.radius;
+        std::vector<std::uint32_t> arrival(col.size());
+        for (std::size_t k = 0; k < arrival.size(); ++k) arrival[k] = static_cast<std::uint32_t>(k);
+        std::stable_sort(arrival.begin(), arrival.end(), [&col](std::uint32_t x, std::uint32_t y) {
+            return col.elevation[x] > col.elevation[y];
+        });
+        const int order = trial % 3;  // 0 top down, 1 bottom up, 2 shuffled
+        if (order == 1) std::reverse(arrival.begin(), arrival.end());
+        if (order == 2) std::shuffle(arrival.begin(), arrival.end(), rng);
+        col.arrival = arrival;
+        ASSERT_EQ(scan::RangeDbscan(&col, a), want) << "trial " << trial;
+        ASSERT_EQ(col.cluster, want_id) << "trial " << trial;
+        for (std::size_t i = 0; i < col.size(); ++i) {
+            if (!col.IsAbove(i)) continue;
+            ASSERT_EQ(col.radius[i].eps, want_radius[i].eps) << "trial " << trial;
+            ASSERT_EQ(col.radius[i].s, want_radius[i].s) << "trial " << trial;
+        }
     }
 }
 
