@@ -82,7 +82,7 @@ float ColumnData::SensorHeightOver(float s, float extrapolation) const {
     return sensor_z - profile.HeightAt(s, extrapolation);
 }
 
-void ColumnData::IndexBeams() {
+void ColumnData::IndexBeams() const {
     const std::size_t m = beam_elevation.size();
     beam_lut.clear();
     beam_lut_for = 0;
@@ -116,6 +116,7 @@ float ColumnData::SpacingAt(float elevation) const {
         while (k > 0 && beam_elevation[k - 1] >= elevation) --k;
         while (k < beam_elevation.size() && beam_elevation[k] < elevation) ++k;
     } else {
+        if (++spacing_queries == kIndexAfter) IndexBeams();  // for the next queries
         auto it = std::lower_bound(beam_elevation.begin(), beam_elevation.end(), elevation);
         k = static_cast<std::size_t>(it - beam_elevation.begin());
     }
@@ -219,7 +220,10 @@ float EstimateBeamSpacing(ColumnData* col, float fallback, const float* arrival)
     for (float& g : gap) {
         if (g > 3.0F * median) g = median;  // an isolated return: fall back to the median
     }
-    col->IndexBeams();
+    // The table of SpacingAt waits until the column asks often enough to need it.
+    col->beam_lut.clear();
+    col->beam_lut_for = 0;
+    col->spacing_queries = 0;
     return median;
 }
 

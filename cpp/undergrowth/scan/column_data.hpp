@@ -84,11 +84,15 @@ struct ColumnData {
     std::vector<float> beam_elevation;  ///< [rad] distinct return elevations, ascending
     std::vector<float> beam_gap;        ///< [rad] local spacing at each of them
     /// Index of beam_elevation, lower_bound of each bin's start: SpacingAt's start guess. Built
-    /// by IndexBeams; SpacingAt ignores it unless it was built for the current beams.
-    std::vector<std::uint32_t> beam_lut;
-    float beam_lut_e0 = 0.0F;
-    float beam_lut_scale = 0.0F;               ///< [1/rad] bins per radian
-    std::size_t beam_lut_for = 0;              ///< beam_elevation.size() when it was built
+    /// by IndexBeams, or by SpacingAt itself once a column has asked it kIndexAfter times (a
+    /// cache, so mutable: the table changes no answer, and most columns ask too rarely to pay
+    /// for it); SpacingAt ignores it unless it was built for the current beams.
+    mutable std::vector<std::uint32_t> beam_lut;
+    mutable float beam_lut_e0 = 0.0F;
+    mutable float beam_lut_scale = 0.0F;        ///< [1/rad] bins per radian
+    mutable std::size_t beam_lut_for = 0;       ///< beam_elevation.size() when it was built
+    mutable std::uint32_t spacing_queries = 0;  ///< SpacingAt's searches since EstimateBeamSpacing
+    static constexpr std::uint32_t kIndexAfter = 128;
     std::vector<std::uint32_t> index_scratch;  ///< reused by stages
     std::vector<std::uint32_t> queue_scratch;
     std::vector<std::uint32_t> neighbour_scratch;
@@ -127,7 +131,7 @@ struct ColumnData {
     float SpacingAt(float elevation) const;
     /// Builds beam_lut for beam_elevation (two bins per beam), so SpacingAt costs a
     /// table look-up and a step or two instead of a binary search.
-    void IndexBeams();
+    void IndexBeams() const;
     /// True when the ground around ground-level point i, from `before` [m] behind it to `after`
     /// [m] ahead (and up to the nearest returns beyond), was seen as densely as bare ground
     /// allows: no gap between neighbouring ground-level returns exceeds `beams` bare-ground beam

@@ -85,6 +85,7 @@ TEST(ColumnData, SpacingTableEqualsTheSearch) {
         }
         col.ResetPerPoint();
         EstimateBeamSpacing(&col, 0.01F);
+        col.IndexBeams();
         ASSERT_FALSE(col.beam_lut.empty());
         std::vector<float> queries = {-10.0F, 10.0F};
         for (std::size_t k = 0; k < col.beam_elevation.size(); ++k) {
@@ -95,7 +96,8 @@ TEST(ColumnData, SpacingTableEqualsTheSearch) {
         for (int q = 0; q < 200; ++q) queries.push_back(-0.6F + 0.9F * u(rng));
         std::vector<float> fast;
         for (float q : queries) fast.push_back(col.SpacingAt(q));
-        col.beam_lut_for = 0;  // the search alone
+        col.beam_lut_for = 0;                           // the search alone,
+        col.spacing_queries = ColumnData::kIndexAfter;  // building no table on the way
         for (std::size_t q = 0; q < queries.size(); ++q) {
             ASSERT_EQ(fast[q], col.SpacingAt(queries[q]))
                 << "trial " << trial << " e " << queries[q];
