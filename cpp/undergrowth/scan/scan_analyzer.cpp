@@ -153,8 +153,11 @@ void ScanAnalyzer::Gather(const PointsView& points, const Vec3& sensor, const Co
         return;
     }
     // Pass 1: the usable points with their keys, in input order, and the key range. The one
-    // pass over the input: the grouping below reads only the (fewer) usable points.
+    // pass over the input: the grouping below reads only the (fewer) usable points. Azimuth
+    // bins span [0, bins) and are counted on the way.
     if (staged_.size() < n) staged_.resize(n);  // only grows: no clearing per call
+    const bool binned = columns == nullptr && azimuth_bins_ <= (1 << 16);
+    if (binned) count_.assign(static_cast<std::size_t>(azimuth_bins_) + 1, 0);
     std::size_t kept = 0;
     std::int32_t lo = std::numeric_limits<std::int32_t>::max();
     std::int32_t hi = std::numeric_limits<std::int32_t>::min();
@@ -162,9 +165,17 @@ void ScanAnalyzer::Gather(const PointsView& points, const Vec3& sensor, const Co
         if (!usable(x, y, z)) return;
         const std::int32_t key = key_of(i, x, y);
         staged_[kept++] = gathered(i, x, y, z, key);
-        lo = std::min(lo, key);
-        hi = std::max(hi, key);
+        if (binned) {
+            ++count_[static_cast<std::size_t>(key) + 1];
+        } else {
+            lo = std::min(lo, key);
+            hi = std::max(hi, key);
+        }
     });
+    if (binned) {
+        lo = 0;
+        hi = azimuth_bins_ - 1;
+    }
     const Gathered* const staged = staged_.data();
     group_begin_.clear();
     grouped_.resize(kept);
@@ -175,10 +186,12 @@ void ScanAnalyzer::Gather(const PointsView& points, const Vec3& sensor, const Co
     // Pass 2: a counting sort by key into grouped_ (stable: input order inside a group), or,
     // for sparse keys over a wide range, a stable sort.
     const auto range = static_cast<std::size_t>(static_cast<std::int64_t>(hi) - lo + 1);
-    if (range <= std::max<std::size_t>(4 * kept, 1U << 16U)) {
-        count_.assign(range + 1, 0);
-        for (std::size_t k = 0; k < kept; ++k) {
-            ++count_[static_cast<std::size_t>(staged[k].key - lo) + 1];
+    if (binned || range <= std::max<std::size_t>(4 * kept, 1U << 16U)) {
+        if (!binned) {
+            count_.assign(range + 1, 0);
+            for (std::size_t k = 0; k < kept; ++k) {
+                ++count_[static_cast<std::size_t>(staged[k].key - lo) + 1];
+            }
         }
         for (std::size_t k = 1; k <= range; ++k) count_[k] += count_[k - 1];
         for (std::size_t k = 0; k < range; ++k) {
