@@ -166,14 +166,20 @@ void FlagHoles(ColumnData* col, const AnalysisParams& a) {
             const float reach_back = 2.0F * a.window_length;
             const bool shadow =
                 above_between && !(far.z < LowestBefore(*col, e, reach_back) - a.max_step);
-            const float expected = col->BareGap(edge.s, col->sensor_z - edge.z);
+            // (Each test below looks up the beam spacing or walks the column: it runs only when
+            // the ones before it pass.)
+            auto wider_than_bare = [&] {
+                const float expected = col->BareGap(edge.s, col->sensor_z - edge.z);
+                return far.s - edge.s - expected > a.negative_length;
+            };
             // The return behind the gap must come from a higher beam than the edge's: that beam
             // passed over the edge and went down. A lower beam went through the edge instead
             // (grass tops seen as surface, penetrated by the beams beneath).
-            const float e_edge = col->Elevation(e);
-            const bool over_edge = col->Elevation(b) > e_edge + 0.5F * col->SpacingAt(e_edge);
-            if (!shadow && far.s - edge.s - expected > a.negative_length && over_edge &&
-                HasApproach(*col, e, a) &&
+            auto over_edge = [&] {
+                const float e_edge = col->Elevation(e);
+                return col->Elevation(b) > e_edge + 0.5F * col->SpacingAt(e_edge);
+            };
+            if (!shadow && wider_than_bare() && over_edge() && HasApproach(*col, e, a) &&
                 col->SurfaceSeen(e, 0.5F * a.window_length, 0.0F, 1.0F + a.shadow_tolerance,
                                  static_cast<float>(a.search.d_min))) {
                 const Approach ap = ApproachTo(*col, e, a);
