@@ -29,7 +29,21 @@ struct ClusterInfo {
     float top = -1e30F;     // [m] highest height over ground of any of its returns
     float z_max = -1e30F;   // [m] its highest return
     bool covered = false;   // other structure lies above it (see CoveredAbove)
+    bool yields = false;    // its returns show penetration (Conclude, last)
+    bool bush = false;      // a bush, not a tree (Conclude, last)
 };
+
+// The verdicts of TypeOf that depend on the cluster alone, once per cluster rather than per
+// point.
+void Conclude(const AnalysisParams& a, ClusterInfo* c) {
+    c->yields = c->judged > 0 && c->flexible >= a.flexible_share * static_cast<float>(c->judged);
+    // A bush, not a tree (cluster.bush_above): its returns show penetration (a trunk's do
+    // not), its top lies just over the robot's height, and nothing lies above it (leaves of a
+    // canopy over the scrub may be a low crown: they keep the tree rule). The beam
+    // permeability test does not judge it: beams aimed above the horizon that pass it find no
+    // ground beyond. It is judged as structure on the ground: mostly TACTILE, for the bumper.
+    c->bush = a.bush_top > 0.0F && c->yields && !c->covered && c->top < a.bush_top;
+}
 
 Obstacle TypeOf(const ClusterInfo& c, std::uint8_t flags, PointClass cls, float s, float height,
                 const AnalysisParams& a) {
@@ -40,16 +54,9 @@ Obstacle TypeOf(const ClusterInfo& c, std::uint8_t flags, PointClass cls, float 
     // to it; they are judged as any structure on the ground below.
     const bool off_trunk = height < a.trunk_from &&
                            (s < c.trunk_min - a.trunk_reach || s > c.trunk_max + a.trunk_reach);
-    const bool yields =
-        c.judged > 0 && c.flexible >= a.flexible_share * static_cast<float>(c.judged);
-    const bool flexible = c.permeable && yields;
-    // A bush, not a tree (cluster.bush_above): its returns show penetration (a trunk's do
-    // not), its top lies just over the robot's height, and nothing lies above it (leaves of a
-    // canopy over the scrub may be a low crown: they keep the tree rule). The beam
-    // permeability test does not judge it: beams aimed above the horizon that pass it find no
-    // ground beyond. It is judged as structure on the ground: mostly TACTILE, for the bumper.
-    const bool bush = a.bush_top > 0.0F && yields && !c.covered && c.top < a.bush_top;
-    if (c.far && c.ground_contact && c.sky && !off_trunk && !bush) {
+    const bool flexible = c.permeable && c.yields;
+    // A bush is not a tree (see Conclude).
+    if (c.far && c.ground_contact && c.sky && !off_trunk && !c.bush) {
         return Obstacle::kInsurmountable;
     }
     // Standalone or sky-touching: overhanging, unless it reaches below the bumper's top edge,
@@ -211,6 +218,7 @@ std::vector<ClusterInfo> Describe(const ColumnData& col, const AnalysisParams& a
         }
     }
     JudgePermeability(col, a, &info);
+    for (ClusterInfo& ci : info) Conclude(a, &ci);
     return info;
 }
 
