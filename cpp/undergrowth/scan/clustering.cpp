@@ -228,15 +228,16 @@ int ClusterAndJudge(ColumnData* col, const AnalysisParams& a) {
     if (col->size() == 0) return 0;
     const int clusters = RangeDbscan(col, a);
     const std::vector<ClusterInfo> info = Describe(*col, a, clusters, &col->ground_scratch);
-    for (std::size_t i = 0; i < col->size(); ++i) {
-        if (col->cluster[i] < 0) continue;
-        const ClusterInfo& c = info[static_cast<std::size_t>(col->cluster[i])];
-        col->obstacle[i] = TypeOf(c, col->flags[i], col->cls[i], col->p[i].s, col->height[i], a);
-    }
-    // V-C verdicts override the cluster rules; negative regions get clusters of their own.
+    // The cluster rules, then the V-C verdicts that override them; negative regions get
+    // clusters of their own (point by point: a point's verdicts need only its predecessor's).
     std::int32_t next = clusters;
     std::vector<std::int32_t>& id = col->cluster;
     for (std::size_t i = 0; i < col->size(); ++i) {
+        if (id[i] >= 0) {
+            const ClusterInfo& c = info[static_cast<std::size_t>(id[i])];
+            col->obstacle[i] =
+                TypeOf(c, col->flags[i], col->cls[i], col->p[i].s, col->height[i], a);
+        }
         if ((col->flags[i] & kFlagStep) != 0 && col->IsAbove(i) &&
             col->cls[i] != PointClass::kSky) {
             col->obstacle[i] = Obstacle::kStep;
