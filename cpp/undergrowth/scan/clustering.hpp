@@ -36,7 +36,8 @@ int ClusterAndJudge(ColumnData* col, const AnalysisParams& a);
 ///   otherwise:   0 (sky, harmless overhangs, unknown, noise)
 /// h is the height over ground of the point's cluster (its highest point), so every point of
 /// one object carries the same rating. Below 0.5 the robot drives slowly; from 0.5 it may only
-/// creep and test with the bumper.
-void RatePoints(ColumnData* col, const AnalysisParams& a);
+/// creep and test with the bumper. `clusters`: the column's number of cluster ids, as
+/// ClusterAndJudge returned it.
+void RatePoints(ColumnData* col, const AnalysisParams& a, int clusters);
 
 }  // namespace undergrowth::scan

@@ -5,13 +5,11 @@
 
 namespace undergrowth::scan {
 
-void RatePoints(ColumnData* col, const AnalysisParams& a) {
+void RatePoints(ColumnData* col, const AnalysisParams& a, int clusters) {
     const std::size_t n = col->size();
     // Cluster tops, so every point of one object carries the same rating.
     std::vector<float>& top = col->scratch;
-    std::int32_t count = 0;
-    for (std::int32_t c : col->cluster) count = std::max(count, c + 1);
-    top.assign(static_cast<std::size_t>(count), 0.0F);
+    top.assign(static_cast<std::size_t>(clusters), 0.0F);
     for (std::size_t i = 0; i < n; ++i) {
         const std::int32_t c = col->cluster[i];
         if (c >= 0 && std::isfinite(col->height[i])) {

@@ -295,7 +295,7 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
     FindNegativeObstacles(&col, params_);
     // 6. Clusters with the compatibility rules (V-D), and the rating.
     const int clusters = ClusterAndJudge(&col, params_);
-    RatePoints(&col, params_);
+    RatePoints(&col, params_, clusters);
     // 7. Back to input order; the slope angle is computed once per run of equal slopes (one
     //    profile segment).
     float angle_of = 0.0F;  // the slope `angle` belongs to
