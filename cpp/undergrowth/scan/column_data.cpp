@@ -60,12 +60,14 @@ void ColumnData::ResetPerPoint(const float* elevations) {
     rating.assign(n, 0.0F);
     windows.clear();
     arrival.clear();
-    elevation.resize(n);
     top_elevation = -std::numeric_limits<float>::infinity();
-    for (std::size_t i = 0; i < n; ++i) {
-        elevation[i] = elevations != nullptr ? elevations[i] : FastAtan2(p[i].z - sensor_z, p[i].s);
-        top_elevation = std::max(top_elevation, elevation[i]);
+    if (elevations == nullptr) {
+        elevation.resize(n);
+        for (std::size_t i = 0; i < n; ++i) elevation[i] = FastAtan2(p[i].z - sensor_z, p[i].s);
+    } else if (elevations != elevation.data()) {  // else already in place
+        elevation.assign(elevations, elevations + n);
     }
+    for (std::size_t i = 0; i < n; ++i) top_elevation = std::max(top_elevation, elevation[i]);
 }
 
 void ColumnData::Classify(const ClassBands& bands) {

@@ -111,7 +111,8 @@ struct ColumnData {
     std::size_t size() const { return p.size(); }
     /// Sizes the per-point vectors for p.size() points, clears their contents and computes the
     /// elevations (sensor_z must be set), or takes them from `elevations` (p.size() values,
-    /// FastAtan2(p[i].z - sensor_z, p[i].s) computed by the caller).
+    /// FastAtan2(p[i].z - sensor_z, p[i].s) computed by the caller; they may already be in
+    /// place: elevations == elevation.data(), sized).
     void ResetPerPoint(const float* elevations = nullptr);
     /// Recomputes height and class of every point from the profile (flags stay).
     void Classify(const ClassBands& bands);

@@ -258,12 +258,12 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
     ColumnData& col = col_;
     col.sensor_z = sensor_z;
     col.p.resize(n);
-    sorted_elevation_.resize(n);
+    col.elevation.resize(n);  // in place, for ResetPerPoint
     for (std::size_t i = 0; i < n; ++i) {
         col.p[i] = sorted_[i].p;
-        sorted_elevation_[i] = arrival_elevation_[static_cast<std::size_t>(sorted_[i].index)];
+        col.elevation[i] = arrival_elevation_[static_cast<std::size_t>(sorted_[i].index)];
     }
-    col.ResetPerPoint(sorted_elevation_.data());
+    col.ResetPerPoint(col.elevation.data());
     col.arrival.resize(n);  // for the stages that sort points by elevation
     for (std::size_t i = 0; i < n; ++i) {
         col.arrival[static_cast<std::size_t>(sorted_[i].index)] = static_cast<std::uint32_t>(i);

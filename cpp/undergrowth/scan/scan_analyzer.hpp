@@ -78,7 +78,6 @@ private:
     std::vector<Sorted> sorted_;
     std::vector<Sorted> sort_scratch_;
     std::vector<float> arrival_elevation_;  // the column's elevations in arrival order
-    std::vector<float> sorted_elevation_;   // and in s order
     std::vector<double> dx_;
     std::vector<double> dy_;
     std::vector<std::int32_t> reps_;
