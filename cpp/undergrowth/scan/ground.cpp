@@ -271,12 +271,17 @@ void ClassifyColumn(const PlanePoint* points, std::size_t n, const GroundProfile
                     const ClassBands& bands, float* ground_distance, PointClass* label) {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     const auto& nodes = profile.Nodes();
+    // The nodes' span, read once: the stores below could alias the nodes for the compiler.
+    const std::size_t m = nodes.size();
+    const bool inner = m >= 2;
+    const float first = inner ? nodes.front().s : 0.0F;
+    const float last = inner ? nodes.back().s : 0.0F;
     std::size_t k = 0;  // the segment [k, k + 1] of the sweep; points are sorted by s
     for (std::size_t i = 0; i < n; ++i) {
         const float s = points[i].s;
         float zg = nan;
-        if (nodes.size() >= 2 && s >= nodes.front().s && s <= nodes.back().s) {
-            while (k + 2 < nodes.size() && nodes[k + 1].s < s) ++k;
+        if (inner && s >= first && s <= last) {
+            while (k + 2 < m && nodes[k + 1].s < s) ++k;
             const PlanePoint& a = nodes[k];
             const PlanePoint& b = nodes[k + 1];
             zg = s == b.s ? b.z : a.z + (b.z - a.z) * ((s - a.s) / (b.s - a.s));
