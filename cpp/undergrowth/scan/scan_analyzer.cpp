@@ -298,24 +298,44 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
     RatePoints(&col, params_, clusters);
     // 7. Back to input order; the slope angle is computed once per run of equal slopes (one
     //    profile segment).
+    //    (Every array through a pointer read once: to the compiler, each byte stored could
+    //    change the vectors themselves.)
+    std::uint8_t* const label = out->label.data();
+    float* const ground_distance = out->ground_distance.data();
+    std::int32_t* const column = out->column.data();
+    std::uint8_t* const obstacle = out->obstacle.data();
+    std::uint8_t* const critical = out->critical.data();
+    float* const rating = out->rating.data();
+    std::int32_t* const cluster = out->cluster.data();
+    float* const local_slope = out->local_slope.data();
+    float* const local_roughness = out->local_roughness.data();
+    const Sorted* const order = sorted_.data();
+    const PointClass* const cls = col.cls.data();
+    const Obstacle* const verdict = col.obstacle.data();
+    const std::int32_t* const id = col.cluster.data();
+    const float* const height = col.height.data();
+    const float* const severity = col.rating.data();
+    const float* const slope = col.slope.data();
+    const float* const roughness = col.roughness.data();
+    const std::int32_t first_id = next_cluster_;
     float angle_of = 0.0F;  // the slope `angle` belongs to
     float angle = 0.0F;
     for (std::size_t i = 0; i < n; ++i) {
-        const auto idx = static_cast<std::size_t>(begin[sorted_[i].index].index);
-        out->label[idx] = static_cast<std::uint8_t>(col.cls[i]);
-        out->ground_distance[idx] = col.height[i];
-        out->column[idx] = key;
-        out->obstacle[idx] = static_cast<std::uint8_t>(col.obstacle[i]);
-        out->critical[idx] = IsCritical(col.obstacle[i]) ? 1 : 0;
-        out->rating[idx] = col.rating[i];
-        out->cluster[idx] = col.cluster[i] >= 0 ? col.cluster[i] + next_cluster_ : -1;
-        if (col.cls[i] == PointClass::kGround) {
-            if (col.slope[i] != angle_of) {
-                angle_of = col.slope[i];
+        const auto idx = static_cast<std::size_t>(begin[order[i].index].index);
+        label[idx] = static_cast<std::uint8_t>(cls[i]);
+        ground_distance[idx] = height[i];
+        column[idx] = key;
+        obstacle[idx] = static_cast<std::uint8_t>(verdict[i]);
+        critical[idx] = IsCritical(verdict[i]) ? 1 : 0;
+        rating[idx] = severity[i];
+        cluster[idx] = id[i] >= 0 ? id[i] + first_id : -1;
+        if (cls[i] == PointClass::kGround) {
+            if (slope[i] != angle_of) {
+                angle_of = slope[i];
                 angle = FastAtan2(angle_of, 1.0F);
             }
-            out->local_slope[idx] = angle;
-            out->local_roughness[idx] = col.roughness[i];
+            local_slope[idx] = angle;
+            local_roughness[idx] = roughness[i];
         }
     }
     next_cluster_ += clusters;
