@@ -170,10 +170,12 @@ std::vector<ClusterInfo> Describe(const ColumnData& col, const AnalysisParams& a
     const float fov_top = top - 0.5F * col.SpacingAt(top);
     const bool fills_fov = top >= 0.0F && top < 1.2F;
     std::vector<std::uint32_t>& ground = *ground_scratch;
-    ground.clear();
+    ground.resize(col.size());  // (written by index: push_back's growth check costs more)
+    std::size_t grounds = 0;
     for (std::size_t i = 0; i < col.size(); ++i) {
-        if (col.cls[i] == PointClass::kGround) ground.push_back(static_cast<std::uint32_t>(i));
+        if (col.cls[i] == PointClass::kGround) ground[grounds++] = static_cast<std::uint32_t>(i);
     }
+    ground.resize(grounds);
     for (std::size_t i = 0; i < col.size(); ++i) {
         if (col.cluster[i] < 0) continue;
         ClusterInfo& c = info[static_cast<std::size_t>(col.cluster[i])];

@@ -196,11 +196,12 @@ float EstimateBeamSpacing(ColumnData* col, float fallback, const float* arrival)
     if (!sorted) QuantisedSortBy(&e, &col->sort_scratch, [](float v) { return v; }, less);
     // Distinct elevations (one per beam).
     std::vector<float>& beams = col->beam_elevation;
-    beams.clear();
+    beams.resize(e.size());  // (written by index: push_back's growth check costs more)
+    std::size_t m = 0;
     for (float v : e) {
-        if (beams.empty() || v - beams.back() > kSameBeam) beams.push_back(v);
+        if (m == 0 || v - beams[m - 1] > kSameBeam) beams[m++] = v;
     }
-    const std::size_t m = beams.size();
+    beams.resize(m);
     if (m < 4) {
         beams.clear();
         col->beam_gap.clear();

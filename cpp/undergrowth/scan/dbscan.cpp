@@ -365,13 +365,15 @@ int RangeDbscan(ColumnData* col, const AnalysisParams& a, DbscanMethod method) {
     col->radius.resize(col->size());
     std::vector<std::uint32_t>& members = col->index_scratch;    // above-ground points, by s
     std::vector<std::uint32_t>& position = col->member_scratch;  // of each among the members
-    members.clear();
+    members.resize(col->size());  // (written by index: push_back's growth check costs more)
     position.resize(col->size());
+    std::size_t count = 0;
     for (std::size_t i = 0; i < col->size(); ++i) {
         if (!col->IsAbove(i)) continue;
-        position[i] = static_cast<std::uint32_t>(members.size());
-        members.push_back(static_cast<std::uint32_t>(i));
+        position[i] = static_cast<std::uint32_t>(count);
+        members[count++] = static_cast<std::uint32_t>(i);
     }
+    members.resize(count);
     // The radii by ascending elevation: SpacingAt's look-ups become one sweep along the beams.
     std::vector<std::uint32_t>& order = col->queue_scratch;  // member positions by elevation
     ByElevation(col, members, position, &order);
