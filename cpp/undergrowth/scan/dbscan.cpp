@@ -228,15 +228,19 @@ public:
                              [](const Entry& x, const Entry& y) { return x.key < y.key; });
         }
         // Cells: runs of one key; each cell's points join its first.
-        cell_key_.clear();
-        cell_begin_.clear();
+        // (Written by index: push_back's growth check costs more.)
+        cell_key_.resize(n);
+        cell_begin_.resize(n + 1);
+        std::size_t cells = 0;
         for (std::size_t k = 0; k < n; ++k) {
-            if (cell_key_.empty() || cell_key_.back() != entries_[k].key) {
-                cell_key_.push_back(entries_[k].key);
-                cell_begin_.push_back(k);
+            if (cells == 0 || cell_key_[cells - 1] != entries_[k].key) {
+                cell_key_[cells] = entries_[k].key;
+                cell_begin_[cells++] = k;
             }
         }
-        cell_begin_.push_back(n);
+        cell_key_.resize(cells);
+        cell_begin_[cells] = n;
+        cell_begin_.resize(cells + 1);
         // The first cell of every strip (cells are sorted by strip, then row).
         const auto strips = static_cast<std::size_t>(cell_key_.back() / rows_) + 1;
         strip_first_.assign(strips + 1, cell_key_.size());
@@ -256,7 +260,6 @@ public:
         }
         // Each cell scans the cells within its points' radii that are not yet in its component,
         // testing its points against theirs until one pair links.
-        const std::size_t cells = cell_key_.size();
         for (std::size_t own = 0; own < cells; ++own) {
             float s_lo = std::numeric_limits<float>::infinity();
             float s_hi = -s_lo;
