@@ -250,12 +250,19 @@ public:
         for (std::size_t k = strips; k-- > 0;) {
             strip_first_[k] = std::min(strip_first_[k], strip_first_[k + 1]);
         }
-        for (std::size_t c = 0; c + 1 < cell_begin_.size(); ++c) {
-            if (cell_begin_[c + 1] - cell_begin_[c] < 2) continue;
-            const std::uint32_t first = entries_[cell_begin_[c]].pos;
-            for (std::size_t k = cell_begin_[c]; k < cell_begin_[c + 1]; ++k) {
-                forest->Join(entries_[k].pos, first);
-                (*linked)[entries_[k].pos] = 1;
+        {
+            // (Through pointers taken once: to the compiler, each byte stored in `linked` could
+            // change the vectors themselves.)
+            const std::size_t* const begin = cell_begin_.data();
+            const Entry* const entry = entries_.data();
+            std::uint8_t* const link = linked->data();
+            for (std::size_t c = 0; c < cells; ++c) {
+                if (begin[c + 1] - begin[c] < 2) continue;
+                const std::uint32_t first = entry[begin[c]].pos;
+                for (std::size_t k = begin[c]; k < begin[c + 1]; ++k) {
+                    forest->Join(entry[k].pos, first);
+                    link[entry[k].pos] = 1;
+                }
             }
         }
         // Each cell scans the cells within its points' radii that are not yet in its component,
