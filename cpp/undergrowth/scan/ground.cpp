@@ -231,17 +231,22 @@ float GroundProfile::SlopeAt(float s) const {
 
 void GroundProfile::SlopesAlong(const PlanePoint* points, std::size_t n, float* slope,
                                 const PointClass* only) const {
-    std::size_t k = 0;  // SegmentAt's segment: nodes_[k].s <= s < nodes_[k + 1].s, clamped
+    // The nodes read through a pointer taken once: the stores below could alias them for the
+    // compiler.
+    const PlanePoint* const nodes = nodes_.data();
+    const std::size_t m = nodes_.size();
+    const float first = m > 0 ? nodes[0].s : 0.0F;
+    std::size_t k = 0;  // SegmentAt's segment: nodes[k].s <= s < nodes[k + 1].s, clamped
     for (std::size_t i = 0; i < n; ++i) {
         if (only != nullptr && only[i] != PointClass::kGround) continue;
         const float s = points[i].s;
-        if (nodes_.size() < 2 || s < nodes_.front().s) {
+        if (m < 2 || s < first) {
             slope[i] = 0.0F;
             continue;
         }
-        while (k + 2 < nodes_.size() && !(s < nodes_[k + 1].s)) ++k;
-        const PlanePoint& a = nodes_[k];
-        const PlanePoint& b = nodes_[k + 1];
+        while (k + 2 < m && !(s < nodes[k + 1].s)) ++k;
+        const PlanePoint& a = nodes[k];
+        const PlanePoint& b = nodes[k + 1];
         slope[i] = (b.z - a.z) / (b.s - a.s);
     }
 }
