@@ -242,14 +242,15 @@ void ComputeRoughness(ColumnData* col, const AnalysisParams& a, std::int32_t col
             const Line line = Fit(nodes, first_node, last_node);
             double sum = 0.0;
             std::size_t count = 0;
-            for (std::size_t i = first_point; i < col->size() && col->p[i].s <= w1; ++i) {
-                if (col->cls[i] != PointClass::kGround) continue;
-                const double r = col->p[i].z - (line.a + line.b * col->p[i].s);
+            std::size_t end = first_point;  // one past the window's last point
+            for (; end < col->size() && col->p[end].s <= w1; ++end) {
+                if (col->cls[end] != PointClass::kGround) continue;
+                const double r = col->p[end].z - (line.a + line.b * col->p[end].s);
                 sum += r * r;
                 ++count;
             }
             const float variance = count > 0 ? static_cast<float>(sum / count) : 0.0F;
-            for (std::size_t i = first_point; i < col->size() && col->p[i].s <= w1; ++i) {
+            for (std::size_t i = first_point; i < end; ++i) {
                 if (col->cls[i] == PointClass::kGround) {
                     col->roughness[i] = std::max(col->roughness[i], variance);
                 }
