@@ -196,6 +196,16 @@ void GroundProfile::Append(PlanePoint node, std::int32_t point) {
     points_.push_back(point);
 }
 
+void GroundProfile::AppendAll(const PlanePoint* points, const std::vector<std::int32_t>& reps) {
+    const std::size_t first = nodes_.size();
+    nodes_.resize(first + reps.size());
+    points_.resize(first + reps.size());
+    for (std::size_t k = 0; k < reps.size(); ++k) {
+        nodes_[first + k] = points[static_cast<std::size_t>(reps[k])];
+        points_[first + k] = reps[k];
+    }
+}
+
 bool GroundProfile::Insert(PlanePoint node, std::int32_t point) {
     auto it = std::lower_bound(nodes_.begin(), nodes_.end(), node.s,
                                [](const PlanePoint& p, float v) { return p.s < v; });

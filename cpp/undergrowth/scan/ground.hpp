@@ -94,6 +94,8 @@ class GroundProfile {
 public:
     void Reset(PlanePoint gr0);
     void Append(PlanePoint node, std::int32_t point);
+    /// Append(points[r], r) for every r of `reps`, in order.
+    void AppendAll(const PlanePoint* points, const std::vector<std::int32_t>& reps);
     /// Inserts a node at its place in s; false (and no change) if a node has the same s.
     bool Insert(PlanePoint node, std::int32_t point);
     /// Removes nodes [first, last).

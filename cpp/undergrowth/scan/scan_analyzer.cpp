@@ -283,7 +283,7 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
     DropFloatingRepresentatives(col.p.data(), n, col.sensor_z, params_.floating_margin, &reps_,
                                 &col.scratch);
     col.profile.Reset(gr0);
-    for (std::int32_t r : reps_) col.profile.Append(col.p[static_cast<std::size_t>(r)], r);
+    col.profile.AppendAll(col.p.data(), reps_);
     // 4. The five classes by height over the surface (Fig. 3), after the refinements of the
     //    surface (lower repair, objects on the ground) and the step faces (V-C).
     col.Classify(params_.bands);
