@@ -341,12 +341,14 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
     next_cluster_ += clusters;
     const auto& nodes = col.profile.Nodes();
     const auto& node_points = col.profile.NodePoints();
+    const std::size_t at = out->ground_index.size();
+    out->ground.insert(out->ground.end(), nodes.begin(), nodes.end());
+    out->ground_column.insert(out->ground_column.end(), nodes.size(), key);
+    out->ground_index.resize(at + nodes.size());
     for (std::size_t k = 0; k < nodes.size(); ++k) {
-        out->ground.push_back(nodes[k]);
-        out->ground_column.push_back(key);
         const std::int32_t pt = node_points[k];
-        out->ground_index.push_back(
-            pt < 0 ? -1 : begin[sorted_[static_cast<std::size_t>(pt)].index].index);
+        out->ground_index[at + k] =
+            pt < 0 ? -1 : begin[sorted_[static_cast<std::size_t>(pt)].index].index;
     }
     out->roughness.insert(out->roughness.end(), col.windows.begin(), col.windows.end());
 }
