@@ -165,7 +165,8 @@ void DropFloatingRepresentatives(const PlanePoint* points, std::size_t n, float 
     if (reps->empty() || n == 0) return;
     // lowest[j]: the least slope (z - sensor_z) / s of the lines of sight to points j..n-1.
     std::vector<float>& lowest = *scratch;
-    lowest.assign(n + 1, std::numeric_limits<float>::infinity());
+    lowest.resize(n + 1);  // every one written below
+    lowest[n] = std::numeric_limits<float>::infinity();
     for (std::size_t j = n; j-- > 0;) {
         const float m = points[j].s > 0.0F ? (points[j].z - sensor_z) / points[j].s
                                            : std::numeric_limits<float>::infinity();
