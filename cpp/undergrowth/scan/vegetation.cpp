@@ -81,8 +81,10 @@ void JudgeRun(ColumnData* col, const Run& run, const AnalysisParams& a) {
         const bool below = col->Elevation(static_cast<std::size_t>(run.after)) < col->Elevation(o);
         if (below && s_b < s_land - slack) verdict = kFlagFlexible;
     }
+    const PointClass* const cls = col->cls.data();  // (a byte store could change the vectors)
+    std::uint8_t* const flags = col->flags.data();
     for (std::size_t i = run.begin; i < run.end; ++i) {
-        if (col->cls[i] != PointClass::kSky) col->flags[i] |= verdict;
+        if (cls[i] != PointClass::kSky) flags[i] |= verdict;
     }
 }
 
