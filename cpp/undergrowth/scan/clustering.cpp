@@ -29,8 +29,23 @@ struct ClusterInfo {
     float top = -1e30F;        // [m] highest height over ground of any of its returns
     float z_max = -1e30F;      // [m] its highest return
     bool covered = false;      // other structure lies above it (see CoveredAbove)
-    bool bush_shaped = false;  // the bush rule may judge it: see TypeOf and Describe
+    bool bush_shaped = false;  // the bush rule may judge it (Describe)
+    bool yields = false;       // its returns show penetration (Conclude, last)
+    bool bush = false;         // a bush, not a tree (Conclude, last)
 };
+
+// The verdicts of TypeOf that depend on the cluster alone, once per cluster rather than per
+// point.
+void Conclude(const AnalysisParams& a, ClusterInfo* c) {
+    c->yields = c->judged > 0 && c->flexible >= a.flexible_share * static_cast<float>(c->judged);
+    // A bush, not a tree (cluster.bush_above): its returns show penetration (a trunk's do
+    // not), its top lies just over the robot's height, and nothing lies above it (leaves of a
+    // canopy over the scrub may be a low crown: they keep the tree rule). The beam
+    // permeability test does not judge it: beams aimed above the horizon that pass it find no
+    // ground beyond. It is judged as structure on the ground: mostly TACTILE, for the bumper.
+    // Describe says where the rule may judge at all (single vertical scans: bush_shaped).
+    c->bush = c->bush_shaped && c->yields;
+}
 
 Obstacle TypeOf(const ClusterInfo& c, std::uint8_t flags, PointClass cls, float s, float height,
                 const AnalysisParams& a) {
@@ -41,16 +56,9 @@ Obstacle TypeOf(const ClusterInfo& c, std::uint8_t flags, PointClass cls, float 
     // to it; they are judged as any structure on the ground below.
     const bool off_trunk = height < a.trunk_from &&
                            (s < c.trunk_min - a.trunk_reach || s > c.trunk_max + a.trunk_reach);
-    const bool yields =
-        c.judged > 0 && c.flexible >= a.flexible_share * static_cast<float>(c.judged);
-    const bool flexible = c.permeable && yields;
-    // A bush, not a tree (cluster.bush_above): its returns show penetration (a trunk's do
-    // not), its top lies just over the robot's height, and nothing lies above it (leaves of a
-    // canopy over the scrub may be a low crown: they keep the tree rule). The beam
-    // permeability test does not judge it: beams aimed above the horizon that pass it find no
-    // ground beyond. It is judged as structure on the ground: mostly TACTILE, for the bumper.
-    const bool bush = c.bush_shaped && yields;
-    if (c.far && c.ground_contact && c.sky && !off_trunk && !bush) {
+    const bool flexible = c.permeable && c.yields;
+    // A bush is not a tree (see Conclude).
+    if (c.far && c.ground_contact && c.sky && !off_trunk && !c.bush) {
         return Obstacle::kInsurmountable;
     }
     // Standalone or sky-touching: overhanging, unless it reaches below the bumper's top edge,
@@ -164,10 +172,12 @@ std::vector<ClusterInfo> Describe(const ColumnData& col, const AnalysisParams& a
     const float fov_top = top - 0.5F * col.SpacingAt(top);
     const bool fills_fov = top >= 0.0F && top < 1.2F;
     std::vector<std::uint32_t>& ground = *ground_scratch;
-    ground.clear();
+    ground.resize(col.size());  // (written by index: push_back's growth check costs more)
+    std::size_t grounds = 0;
     for (std::size_t i = 0; i < col.size(); ++i) {
-        if (col.cls[i] == PointClass::kGround) ground.push_back(static_cast<std::uint32_t>(i));
+        if (col.cls[i] == PointClass::kGround) ground[grounds++] = static_cast<std::uint32_t>(i);
     }
+    ground.resize(grounds);
     for (std::size_t i = 0; i < col.size(); ++i) {
         if (col.cluster[i] < 0) continue;
         ClusterInfo& c = info[static_cast<std::size_t>(col.cluster[i])];
@@ -217,6 +227,7 @@ std::vector<ClusterInfo> Describe(const ColumnData& col, const AnalysisParams& a
         }
     }
     JudgePermeability(col, a, &info);
+    for (ClusterInfo& ci : info) Conclude(a, &ci);
     return info;
 }
 
@@ -226,15 +237,16 @@ int ClusterAndJudge(ColumnData* col, const AnalysisParams& a) {
     if (col->size() == 0) return 0;
     const int clusters = RangeDbscan(col, a);
     const std::vector<ClusterInfo> info = Describe(*col, a, clusters, &col->ground_scratch);
-    for (std::size_t i = 0; i < col->size(); ++i) {
-        if (col->cluster[i] < 0) continue;
-        const ClusterInfo& c = info[static_cast<std::size_t>(col->cluster[i])];
-        col->obstacle[i] = TypeOf(c, col->flags[i], col->cls[i], col->p[i].s, col->height[i], a);
-    }
-    // V-C verdicts override the cluster rules; negative regions get clusters of their own.
+    // The cluster rules, then the V-C verdicts that override them; negative regions get
+    // clusters of their own (point by point: a point's verdicts need only its predecessor's).
     std::int32_t next = clusters;
     std::vector<std::int32_t>& id = col->cluster;
     for (std::size_t i = 0; i < col->size(); ++i) {
+        if (id[i] >= 0) {
+            const ClusterInfo& c = info[static_cast<std::size_t>(id[i])];
+            col->obstacle[i] =
+                TypeOf(c, col->flags[i], col->cls[i], col->p[i].s, col->height[i], a);
+        }
         if ((col->flags[i] & kFlagStep) != 0 && col->IsAbove(i) &&
             col->cls[i] != PointClass::kSky) {
             col->obstacle[i] = Obstacle::kStep;

@@ -59,12 +59,15 @@ void ColumnData::ResetPerPoint(const float* elevations) {
     obstacle.assign(n, Obstacle::kNone);
     rating.assign(n, 0.0F);
     windows.clear();
-    elevation.resize(n);
+    arrival.clear();
     top_elevation = -std::numeric_limits<float>::infinity();
-    for (std::size_t i = 0; i < n; ++i) {
-        elevation[i] = elevations != nullptr ? elevations[i] : FastAtan2(p[i].z - sensor_z, p[i].s);
-        top_elevation = std::max(top_elevation, elevation[i]);
+    if (elevations == nullptr) {
+        elevation.resize(n);
+        for (std::size_t i = 0; i < n; ++i) elevation[i] = FastAtan2(p[i].z - sensor_z, p[i].s);
+    } else if (elevations != elevation.data()) {  // else already in place
+        elevation.assign(elevations, elevations + n);
     }
+    for (std::size_t i = 0; i < n; ++i) top_elevation = std::max(top_elevation, elevation[i]);
 }
 
 void ColumnData::Classify(const ClassBands& bands) {
@@ -81,7 +84,7 @@ float ColumnData::SensorHeightOver(float s, float extrapolation) const {
     return sensor_z - profile.HeightAt(s, extrapolation);
 }
 
-void ColumnData::IndexBeams() {
+void ColumnData::IndexBeams() const {
     const std::size_t m = beam_elevation.size();
     beam_lut.clear();
     beam_lut_for = 0;
@@ -115,6 +118,7 @@ float ColumnData::SpacingAt(float elevation) const {
         while (k > 0 && beam_elevation[k - 1] >= elevation) --k;
         while (k < beam_elevation.size() && beam_elevation[k] < elevation) ++k;
     } else {
+        if (++spacing_queries == kIndexAfter) IndexBeams();  // for the next queries
         auto it = std::lower_bound(beam_elevation.begin(), beam_elevation.end(), elevation);
         k = static_cast<std::size_t>(it - beam_elevation.begin());
     }
@@ -192,11 +196,12 @@ float EstimateBeamSpacing(ColumnData* col, float fallback, const float* arrival)
     if (!sorted) QuantisedSortBy(&e, &col->sort_scratch, [](float v) { return v; }, less);
     // Distinct elevations (one per beam).
     std::vector<float>& beams = col->beam_elevation;
-    beams.clear();
+    beams.resize(e.size());  // (written by index: push_back's growth check costs more)
+    std::size_t m = 0;
     for (float v : e) {
-        if (beams.empty() || v - beams.back() > kSameBeam) beams.push_back(v);
+        if (m == 0 || v - beams[m - 1] > kSameBeam) beams[m++] = v;
     }
-    const std::size_t m = beams.size();
+    beams.resize(m);
     if (m < 4) {
         beams.clear();
         col->beam_gap.clear();
@@ -218,7 +223,10 @@ float EstimateBeamSpacing(ColumnData* col, float fallback, const float* arrival)
     for (float& g : gap) {
         if (g > 3.0F * median) g = median;  // an isolated return: fall back to the median
     }
-    col->IndexBeams();
+    // The table of SpacingAt waits until the column asks often enough to need it.
+    col->beam_lut.clear();
+    col->beam_lut_for = 0;
+    col->spacing_queries = 0;
     return median;
 }
 

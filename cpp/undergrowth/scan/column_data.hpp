@@ -87,23 +87,35 @@ struct ColumnData {
     std::vector<float> beam_elevation;  ///< [rad] distinct return elevations, ascending
     std::vector<float> beam_gap;        ///< [rad] local spacing at each of them
     /// Index of beam_elevation, lower_bound of each bin's start: SpacingAt's start guess. Built
-    /// by IndexBeams; SpacingAt ignores it unless it was built for the current beams.
-    std::vector<std::uint32_t> beam_lut;
-    float beam_lut_e0 = 0.0F;
-    float beam_lut_scale = 0.0F;               ///< [1/rad] bins per radian
-    std::size_t beam_lut_for = 0;              ///< beam_elevation.size() when it was built
+    /// by IndexBeams, or by SpacingAt itself once a column has asked it kIndexAfter times (a
+    /// cache, so mutable: the table changes no answer, and most columns ask too rarely to pay
+    /// for it); SpacingAt ignores it unless it was built for the current beams.
+    mutable std::vector<std::uint32_t> beam_lut;
+    mutable float beam_lut_e0 = 0.0F;
+    mutable float beam_lut_scale = 0.0F;        ///< [1/rad] bins per radian
+    mutable std::size_t beam_lut_for = 0;       ///< beam_elevation.size() when it was built
+    mutable std::uint32_t spacing_queries = 0;  ///< SpacingAt's searches since EstimateBeamSpacing
+    static constexpr std::uint32_t kIndexAfter = 128;
     std::vector<std::uint32_t> index_scratch;  ///< reused by stages
     std::vector<std::uint32_t> queue_scratch;
     std::vector<std::uint32_t> neighbour_scratch;
     std::vector<std::uint32_t> ground_scratch;  ///< GROUND points' indices (cluster contacts)
     std::vector<std::uint8_t> byte_scratch;
     std::vector<Radius> radius;  ///< per point, set by RangeDbscan
-    std::vector<float> slope;    ///< per point, the surface's rise over run at it (RatePoints)
+    /// The points' indices in the order the sensor delivered them (set by the caller after
+    /// ResetPerPoint, which empties it; empty where not known). A ring scanner delivers a
+    /// column beam by beam: nearly ordered by elevation, so sorting by it costs about a pass.
+    std::vector<std::uint32_t> arrival;
+    std::vector<std::uint32_t> member_scratch;  ///< reused by RangeDbscan
+    std::vector<std::uint64_t> key_scratch;     ///< reused by RangeDbscan
+    std::vector<std::uint64_t> key_sort_scratch;
+    std::vector<float> slope;  ///< the surface's rise over run at GROUND points (RatePoints)
 
     std::size_t size() const { return p.size(); }
     /// Sizes the per-point vectors for p.size() points, clears their contents and computes the
     /// elevations (sensor_z must be set), or takes them from `elevations` (p.size() values,
-    /// FastAtan2(p[i].z - sensor_z, p[i].s) computed by the caller).
+    /// FastAtan2(p[i].z - sensor_z, p[i].s) computed by the caller; they may already be in
+    /// place: elevations == elevation.data(), sized).
     void ResetPerPoint(const float* elevations = nullptr);
     /// Recomputes height and class of every point from the profile (flags stay).
     void Classify(const ClassBands& bands);
@@ -123,7 +135,7 @@ struct ColumnData {
     float SpacingAt(float elevation) const;
     /// Builds beam_lut for beam_elevation (two bins per beam), so SpacingAt costs a
     /// table look-up and a step or two instead of a binary search.
-    void IndexBeams();
+    void IndexBeams() const;
     /// True when the ground around ground-level point i, from `before` [m] behind it to `after`
     /// [m] ahead (and up to the nearest returns beyond), was seen as densely as bare ground
     /// allows: no gap between neighbouring ground-level returns exceeds `beams` bare-ground beam
@@ -136,6 +148,27 @@ struct ColumnData {
         return cls[i] == PointClass::kNearGround || cls[i] == PointClass::kFarGround ||
                cls[i] == PointClass::kSky;
     }
+};
+
+/// SpacingAt for elevations that ascend from call to call (a column's points in order of
+/// elevation): the same values by one sweep along the beams instead of a look-up per call.
+class SpacingSweep {
+public:
+    explicit SpacingSweep(const ColumnData& col) : col_(col) {}
+    float At(float elevation) {
+        const std::vector<float>& beams = col_.beam_elevation;
+        if (beams.empty()) return col_.beam_spacing;
+        while (next_ < beams.size() && beams[next_] < elevation) ++next_;  // lower_bound
+        std::size_t k = next_;
+        if (k == beams.size() || (k > 0 && elevation - beams[k - 1] < beams[k] - elevation)) {
+            --k;
+        }
+        return col_.beam_gap[k];
+    }
+
+private:
+    const ColumnData& col_;
+    std::size_t next_ = 0;  // std::lower_bound of the last elevation asked
 };
 
 /// Median elevation step between the column's returns [rad], ignoring near-equal elevations

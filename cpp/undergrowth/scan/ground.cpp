@@ -165,7 +165,8 @@ void DropFloatingRepresentatives(const PlanePoint* points, std::size_t n, float 
     if (reps->empty() || n == 0) return;
     // lowest[j]: the least slope (z - sensor_z) / s of the lines of sight to points j..n-1.
     std::vector<float>& lowest = *scratch;
-    lowest.assign(n + 1, std::numeric_limits<float>::infinity());
+    lowest.resize(n + 1);  // every one written below
+    lowest[n] = std::numeric_limits<float>::infinity();
     for (std::size_t j = n; j-- > 0;) {
         const float m = points[j].s > 0.0F ? (points[j].z - sensor_z) / points[j].s
                                            : std::numeric_limits<float>::infinity();
@@ -184,14 +185,6 @@ void DropFloatingRepresentatives(const PlanePoint* points, std::size_t n, float 
     reps->resize(kept);
 }
 
-PointClass ClassOfHeight(float d, const ClassBands& bands) {
-    if (d < -bands.ground_band) return PointClass::kBeneathGround;
-    if (d <= bands.ground_band) return PointClass::kGround;
-    if (d <= bands.near_max) return PointClass::kNearGround;
-    if (d <= bands.sky_min) return PointClass::kFarGround;
-    return PointClass::kSky;
-}
-
 void GroundProfile::Reset(PlanePoint gr0) {
     nodes_.clear();
     points_.clear();
@@ -202,6 +195,16 @@ void GroundProfile::Reset(PlanePoint gr0) {
 void GroundProfile::Append(PlanePoint node, std::int32_t point) {
     nodes_.push_back(node);
     points_.push_back(point);
+}
+
+void GroundProfile::AppendAll(const PlanePoint* points, const std::vector<std::int32_t>& reps) {
+    const std::size_t first = nodes_.size();
+    nodes_.resize(first + reps.size());
+    points_.resize(first + reps.size());
+    for (std::size_t k = 0; k < reps.size(); ++k) {
+        nodes_[first + k] = points[static_cast<std::size_t>(reps[k])];
+        points_[first + k] = reps[k];
+    }
 }
 
 bool GroundProfile::Insert(PlanePoint node, std::int32_t point) {
@@ -237,17 +240,24 @@ float GroundProfile::SlopeAt(float s) const {
     return (b.z - a.z) / (b.s - a.s);
 }
 
-void GroundProfile::SlopesAlong(const PlanePoint* points, std::size_t n, float* slope) const {
-    std::size_t k = 0;  // SegmentAt's segment: nodes_[k].s <= s < nodes_[k + 1].s, clamped
+void GroundProfile::SlopesAlong(const PlanePoint* points, std::size_t n, float* slope,
+                                const PointClass* only) const {
+    // The nodes read through a pointer taken once: the stores below could alias them for the
+    // compiler.
+    const PlanePoint* const nodes = nodes_.data();
+    const std::size_t m = nodes_.size();
+    const float first = m > 0 ? nodes[0].s : 0.0F;
+    std::size_t k = 0;  // SegmentAt's segment: nodes[k].s <= s < nodes[k + 1].s, clamped
     for (std::size_t i = 0; i < n; ++i) {
+        if (only != nullptr && only[i] != PointClass::kGround) continue;
         const float s = points[i].s;
-        if (nodes_.size() < 2 || s < nodes_.front().s) {
+        if (m < 2 || s < first) {
             slope[i] = 0.0F;
             continue;
         }
-        while (k + 2 < nodes_.size() && !(s < nodes_[k + 1].s)) ++k;
-        const PlanePoint& a = nodes_[k];
-        const PlanePoint& b = nodes_[k + 1];
+        while (k + 2 < m && !(s < nodes[k + 1].s)) ++k;
+        const PlanePoint& a = nodes[k];
+        const PlanePoint& b = nodes[k + 1];
         slope[i] = (b.z - a.z) / (b.s - a.s);
     }
 }
@@ -277,12 +287,17 @@ void ClassifyColumn(const PlanePoint* points, std::size_t n, const GroundProfile
                     const ClassBands& bands, float* ground_distance, PointClass* label) {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     const auto& nodes = profile.Nodes();
+    // The nodes' span, read once: the stores below could alias the nodes for the compiler.
+    const std::size_t m = nodes.size();
+    const bool inner = m >= 2;
+    const float first = inner ? nodes.front().s : 0.0F;
+    const float last = inner ? nodes.back().s : 0.0F;
     std::size_t k = 0;  // the segment [k, k + 1] of the sweep; points are sorted by s
     for (std::size_t i = 0; i < n; ++i) {
         const float s = points[i].s;
         float zg = nan;
-        if (nodes.size() >= 2 && s >= nodes.front().s && s <= nodes.back().s) {
-            while (k + 2 < nodes.size() && nodes[k + 1].s < s) ++k;
+        if (inner && s >= first && s <= last) {
+            while (k + 2 < m && nodes[k + 1].s < s) ++k;
             const PlanePoint& a = nodes[k];
             const PlanePoint& b = nodes[k + 1];
             zg = s == b.s ? b.z : a.z + (b.z - a.z) * ((s - a.s) / (b.s - a.s));

@@ -76,8 +76,15 @@ struct ClassBands {
     float extrapolation = 1.0F;  ///< [m] validity of the surface beyond its end nodes.
 };
 
-/// Class of a point at height `d` [m] over the surface (d finite).
-PointClass ClassOfHeight(float d, const ClassBands& bands);
+/// Class of a point at height `d` [m] over the surface (d finite). Inline: ClassifyColumn
+/// calls it for every point, more than once per column.
+inline PointClass ClassOfHeight(float d, const ClassBands& bands) {
+    if (d < -bands.ground_band) return PointClass::kBeneathGround;
+    if (d <= bands.ground_band) return PointClass::kGround;
+    if (d <= bands.near_max) return PointClass::kNearGround;
+    if (d <= bands.sky_min) return PointClass::kFarGround;
+    return PointClass::kSky;
+}
 
 /// The surface as a polyline through gr_0 and the representatives, strictly increasing in s.
 /// Before the first node the surface is level with gr_0 (the wheels' contact plane); past the
@@ -87,6 +94,8 @@ class GroundProfile {
 public:
     void Reset(PlanePoint gr0);
     void Append(PlanePoint node, std::int32_t point);
+    /// Append(points[r], r) for every r of `reps`, in order.
+    void AppendAll(const PlanePoint* points, const std::vector<std::int32_t>& reps);
     /// Inserts a node at its place in s; false (and no change) if a node has the same s.
     bool Insert(PlanePoint node, std::int32_t point);
     /// Removes nodes [first, last).
@@ -103,8 +112,10 @@ public:
     std::size_t SegmentAt(float s) const;
     /// Rise over run of the surface at s (0 where it is a single node).
     float SlopeAt(float s) const;
-    /// SlopeAt(points[i].s) for n points sorted by s, by one sweep along the nodes.
-    void SlopesAlong(const PlanePoint* points, std::size_t n, float* slope) const;
+    /// SlopeAt(points[i].s) for n points sorted by s, by one sweep along the nodes; given
+    /// `only`, just where only[i] is GROUND (the rest of `slope` is left as it was).
+    void SlopesAlong(const PlanePoint* points, std::size_t n, float* slope,
+                     const PointClass* only = nullptr) const;
 
 private:
     std::vector<PlanePoint> nodes_;

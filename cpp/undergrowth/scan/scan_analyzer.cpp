@@ -154,53 +154,59 @@ void ScanAnalyzer::Gather(const PointsView& points, const Vec3& sensor, const Co
         });
         return;
     }
-    // Pass 1: which points are usable, their keys and the key range.
-    keys_.resize(n);
-    usable_.resize(n);
+    // Pass 1: the usable points with their keys, in input order, and the key range. The one
+    // pass over the input: the grouping below reads only the (fewer) usable points. Azimuth
+    // bins span [0, bins) and are counted on the way.
+    if (staged_.size() < n) staged_.resize(n);  // only grows: no clearing per call
+    const bool binned = columns == nullptr && azimuth_bins_ <= (1 << 16);
+    if (binned) count_.assign(static_cast<std::size_t>(azimuth_bins_) + 1, 0);
     std::size_t kept = 0;
     std::int32_t lo = std::numeric_limits<std::int32_t>::max();
     std::int32_t hi = std::numeric_limits<std::int32_t>::min();
     VisitPoints(points, [&](std::size_t i, double x, double y, double z) {
-        const bool ok = usable(x, y, z);
-        usable_[i] = ok ? 1 : 0;
-        if (!ok) return;
+        if (!usable(x, y, z)) return;
         const std::int32_t key = key_of(i, x, y);
-        keys_[i] = key;
-        lo = std::min(lo, key);
-        hi = std::max(hi, key);
-        ++kept;
+        staged_[kept++] = gathered(i, x, y, z, key);
+        if (binned) {
+            ++count_[static_cast<std::size_t>(key) + 1];
+        } else {
+            lo = std::min(lo, key);
+            hi = std::max(hi, key);
+        }
     });
+    if (binned) {
+        lo = 0;
+        hi = azimuth_bins_ - 1;
+    }
+    const Gathered* const staged = staged_.data();
     group_begin_.clear();
     grouped_.resize(kept);
     if (kept == 0) {
         group_begin_.push_back(0);
         return;
     }
-    // Pass 2: a counting sort by key straight into grouped_ (stable: input order inside a
-    // group), or, for sparse keys over a wide range, a stable sort.
+    // Pass 2: a counting sort by key into grouped_ (stable: input order inside a group), or,
+    // for sparse keys over a wide range, a stable sort.
     const auto range = static_cast<std::size_t>(static_cast<std::int64_t>(hi) - lo + 1);
-    if (range <= std::max<std::size_t>(4 * kept, 1U << 16U)) {
-        count_.assign(range + 1, 0);
-        for (std::size_t i = 0; i < n; ++i) {
-            if (usable_[i]) ++count_[static_cast<std::size_t>(keys_[i] - lo) + 1];
+    if (binned || range <= std::max<std::size_t>(4 * kept, 1U << 16U)) {
+        if (!binned) {
+            count_.assign(range + 1, 0);
+            for (std::size_t k = 0; k < kept; ++k) {
+                ++count_[static_cast<std::size_t>(staged[k].key - lo) + 1];
+            }
         }
         for (std::size_t k = 1; k <= range; ++k) count_[k] += count_[k - 1];
         for (std::size_t k = 0; k < range; ++k) {
             if (count_[k + 1] > count_[k]) group_begin_.push_back(count_[k]);
         }
-        VisitPoints(points, [&](std::size_t i, double x, double y, double z) {
-            if (!usable_[i]) return;
-            grouped_[count_[static_cast<std::size_t>(keys_[i] - lo)]++] =
-                gathered(i, x, y, z, keys_[i]);
-        });
+        for (std::size_t k = 0; k < kept; ++k) {
+            grouped_[count_[static_cast<std::size_t>(staged[k].key - lo)]++] = staged[k];
+        }
     } else {
-        std::size_t k = 0;
-        VisitPoints(points, [&](std::size_t i, double x, double y, double z) {
-            if (usable_[i]) grouped_[k++] = gathered(i, x, y, z, keys_[i]);
-        });
+        std::copy(staged, staged + kept, grouped_.begin());
         std::stable_sort(grouped_.begin(), grouped_.end(),
                          [](const Gathered& a, const Gathered& b) { return a.key < b.key; });
-        for (k = 0; k < grouped_.size(); ++k) {
+        for (std::size_t k = 0; k < grouped_.size(); ++k) {
             if (k == 0 || grouped_[k].key != grouped_[k - 1].key) group_begin_.push_back(k);
         }
     }
@@ -254,12 +260,16 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
     ColumnData& col = col_;
     col.sensor_z = sensor_z;
     col.p.resize(n);
-    sorted_elevation_.resize(n);
+    col.elevation.resize(n);  // in place, for ResetPerPoint
     for (std::size_t i = 0; i < n; ++i) {
         col.p[i] = sorted_[i].p;
-        sorted_elevation_[i] = arrival_elevation_[static_cast<std::size_t>(sorted_[i].index)];
+        col.elevation[i] = arrival_elevation_[static_cast<std::size_t>(sorted_[i].index)];
     }
-    col.ResetPerPoint(sorted_elevation_.data());
+    col.ResetPerPoint(col.elevation.data());
+    col.arrival.resize(n);  // for the stages that sort points by elevation
+    for (std::size_t i = 0; i < n; ++i) {
+        col.arrival[static_cast<std::size_t>(sorted_[i].index)] = static_cast<std::uint32_t>(i);
+    }
     col.ring_frame = ring_frame_;
     col.beam_elevation.clear();
     col.beam_gap.clear();
@@ -276,7 +286,7 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
     DropFloatingRepresentatives(col.p.data(), n, col.sensor_z, params_.floating_margin, &reps_,
                                 &col.scratch);
     col.profile.Reset(gr0);
-    for (std::int32_t r : reps_) col.profile.Append(col.p[static_cast<std::size_t>(r)], r);
+    col.profile.AppendAll(col.p.data(), reps_);
     // 4. The five classes by height over the surface (Fig. 3), after the refinements of the
     //    surface (lower repair, objects on the ground) and the step faces (V-C).
     col.Classify(params_.bands);
@@ -288,38 +298,60 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
     FindNegativeObstacles(&col, params_);
     // 6. Clusters with the compatibility rules (V-D), and the rating.
     const int clusters = ClusterAndJudge(&col, params_);
-    RatePoints(&col, params_);
+    RatePoints(&col, params_, clusters);
     // 7. Back to input order; the slope angle is computed once per run of equal slopes (one
     //    profile segment).
+    //    (Every array through a pointer read once: to the compiler, each byte stored could
+    //    change the vectors themselves.)
+    std::uint8_t* const label = out->label.data();
+    float* const ground_distance = out->ground_distance.data();
+    std::int32_t* const column = out->column.data();
+    std::uint8_t* const obstacle = out->obstacle.data();
+    std::uint8_t* const critical = out->critical.data();
+    float* const rating = out->rating.data();
+    std::int32_t* const cluster = out->cluster.data();
+    float* const local_slope = out->local_slope.data();
+    float* const local_roughness = out->local_roughness.data();
+    const Sorted* const order = sorted_.data();
+    const PointClass* const cls = col.cls.data();
+    const Obstacle* const verdict = col.obstacle.data();
+    const std::int32_t* const id = col.cluster.data();
+    const float* const height = col.height.data();
+    const float* const severity = col.rating.data();
+    const float* const slope = col.slope.data();
+    const float* const roughness = col.roughness.data();
+    const std::int32_t first_id = next_cluster_;
     float angle_of = 0.0F;  // the slope `angle` belongs to
     float angle = 0.0F;
     for (std::size_t i = 0; i < n; ++i) {
-        const auto idx = static_cast<std::size_t>(begin[sorted_[i].index].index);
-        out->label[idx] = static_cast<std::uint8_t>(col.cls[i]);
-        out->ground_distance[idx] = col.height[i];
-        out->column[idx] = key;
-        out->obstacle[idx] = static_cast<std::uint8_t>(col.obstacle[i]);
-        out->critical[idx] = IsCritical(col.obstacle[i]) ? 1 : 0;
-        out->rating[idx] = col.rating[i];
-        out->cluster[idx] = col.cluster[i] >= 0 ? col.cluster[i] + next_cluster_ : -1;
-        if (col.cls[i] == PointClass::kGround) {
-            if (col.slope[i] != angle_of) {
-                angle_of = col.slope[i];
+        const auto idx = static_cast<std::size_t>(begin[order[i].index].index);
+        label[idx] = static_cast<std::uint8_t>(cls[i]);
+        ground_distance[idx] = height[i];
+        column[idx] = key;
+        obstacle[idx] = static_cast<std::uint8_t>(verdict[i]);
+        critical[idx] = IsCritical(verdict[i]) ? 1 : 0;
+        rating[idx] = severity[i];
+        cluster[idx] = id[i] >= 0 ? id[i] + first_id : -1;
+        if (cls[i] == PointClass::kGround) {
+            if (slope[i] != angle_of) {
+                angle_of = slope[i];
                 angle = FastAtan2(angle_of, 1.0F);
             }
-            out->local_slope[idx] = angle;
-            out->local_roughness[idx] = col.roughness[i];
+            local_slope[idx] = angle;
+            local_roughness[idx] = roughness[i];
         }
     }
     next_cluster_ += clusters;
     const auto& nodes = col.profile.Nodes();
     const auto& node_points = col.profile.NodePoints();
+    const std::size_t at = out->ground_index.size();
+    out->ground.insert(out->ground.end(), nodes.begin(), nodes.end());
+    out->ground_column.insert(out->ground_column.end(), nodes.size(), key);
+    out->ground_index.resize(at + nodes.size());
     for (std::size_t k = 0; k < nodes.size(); ++k) {
-        out->ground.push_back(nodes[k]);
-        out->ground_column.push_back(key);
         const std::int32_t pt = node_points[k];
-        out->ground_index.push_back(
-            pt < 0 ? -1 : begin[sorted_[static_cast<std::size_t>(pt)].index].index);
+        out->ground_index[at + k] =
+            pt < 0 ? -1 : begin[sorted_[static_cast<std::size_t>(pt)].index].index;
     }
     out->roughness.insert(out->roughness.end(), col.windows.begin(), col.windows.end());
 }

@@ -166,14 +166,20 @@ void FlagHoles(ColumnData* col, const AnalysisParams& a) {
             const float reach_back = 2.0F * a.window_length;
             const bool shadow =
                 above_between && !(far.z < LowestBefore(*col, e, reach_back) - a.max_step);
-            const float expected = col->BareGap(edge.s, col->sensor_z - edge.z);
+            // (Each test below looks up the beam spacing or walks the column: it runs only when
+            // the ones before it pass.)
+            auto wider_than_bare = [&] {
+                const float expected = col->BareGap(edge.s, col->sensor_z - edge.z);
+                return far.s - edge.s - expected > a.negative_length;
+            };
             // The return behind the gap must come from a higher beam than the edge's: that beam
             // passed over the edge and went down. A lower beam went through the edge instead
             // (grass tops seen as surface, penetrated by the beams beneath).
-            const float e_edge = col->Elevation(e);
-            const bool over_edge = col->Elevation(b) > e_edge + 0.5F * col->SpacingAt(e_edge);
-            if (!shadow && far.s - edge.s - expected > a.negative_length && over_edge &&
-                HasApproach(*col, e, a) &&
+            auto over_edge = [&] {
+                const float e_edge = col->Elevation(e);
+                return col->Elevation(b) > e_edge + 0.5F * col->SpacingAt(e_edge);
+            };
+            if (!shadow && wider_than_bare() && over_edge() && HasApproach(*col, e, a) &&
                 col->SurfaceSeen(e, 0.5F * a.window_length, 0.0F, 1.0F + a.shadow_tolerance,
                                  static_cast<float>(a.search.d_min))) {
                 const Approach ap = ApproachTo(*col, e, a);
@@ -236,14 +242,15 @@ void ComputeRoughness(ColumnData* col, const AnalysisParams& a, std::int32_t col
             const Line line = Fit(nodes, first_node, last_node);
             double sum = 0.0;
             std::size_t count = 0;
-            for (std::size_t i = first_point; i < col->size() && col->p[i].s <= w1; ++i) {
-                if (col->cls[i] != PointClass::kGround) continue;
-                const double r = col->p[i].z - (line.a + line.b * col->p[i].s);
+            std::size_t end = first_point;  // one past the window's last point
+            for (; end < col->size() && col->p[end].s <= w1; ++end) {
+                if (col->cls[end] != PointClass::kGround) continue;
+                const double r = col->p[end].z - (line.a + line.b * col->p[end].s);
                 sum += r * r;
                 ++count;
             }
             const float variance = count > 0 ? static_cast<float>(sum / count) : 0.0F;
-            for (std::size_t i = first_point; i < col->size() && col->p[i].s <= w1; ++i) {
+            for (std::size_t i = first_point; i < end; ++i) {
                 if (col->cls[i] == PointClass::kGround) {
                     col->roughness[i] = std::max(col->roughness[i], variance);
                 }
