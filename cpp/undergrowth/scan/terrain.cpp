@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include "undergrowth/core/fast_math.hpp"
 
@@ -228,32 +230,41 @@ void FlagHoles(ColumnData* col, const AnalysisParams& a) {
 void ComputeRoughness(ColumnData* col, const AnalysisParams& a, std::int32_t column) {
     const auto& nodes = col->profile.Nodes();
     if (nodes.size() < 2) return;
+    // The windows look at GROUND points only: their indices, gathered once, let the sweeps
+    // below step over them alone (about half a column) instead of testing every point's class
+    // in every window it lies in. (Same points in the same order: the same sums.)
+    std::vector<std::uint32_t>& ground = col->ground_scratch;
+    ground.resize(col->size());  // (written by index: push_back's growth check costs more)
+    std::size_t grounds = 0;
+    for (std::size_t i = 0; i < col->size(); ++i) {
+        if (col->cls[i] == PointClass::kGround) ground[grounds++] = static_cast<std::uint32_t>(i);
+    }
+    const PlanePoint* const p = col->p.data();
+    const std::uint32_t* const g = ground.data();
+    float* const roughness = col->roughness.data();
     const float start = nodes.front().s;
     const float stop = nodes.back().s;
     std::size_t first_node = 0;
-    std::size_t first_point = 0;
+    std::size_t first_ground = 0;  // into g
     for (float w0 = start;; w0 += a.window_stride) {
         const float w1 = w0 + a.window_length;
         while (first_node < nodes.size() && nodes[first_node].s < w0) ++first_node;
         std::size_t last_node = first_node;
         while (last_node < nodes.size() && nodes[last_node].s <= w1) ++last_node;
-        while (first_point < col->size() && col->p[first_point].s < w0) ++first_point;
+        while (first_ground < grounds && p[g[first_ground]].s < w0) ++first_ground;
         if (last_node - first_node >= 2) {
             const Line line = Fit(nodes, first_node, last_node);
             double sum = 0.0;
-            std::size_t count = 0;
-            std::size_t end = first_point;  // one past the window's last point
-            for (; end < col->size() && col->p[end].s <= w1; ++end) {
-                if (col->cls[end] != PointClass::kGround) continue;
-                const double r = col->p[end].z - (line.a + line.b * col->p[end].s);
+            std::size_t end = first_ground;  // one past the window's last GROUND point
+            for (; end < grounds && p[g[end]].s <= w1; ++end) {
+                const PlanePoint q = p[g[end]];
+                const double r = q.z - (line.a + line.b * q.s);
                 sum += r * r;
-                ++count;
             }
+            const std::size_t count = end - first_ground;
             const float variance = count > 0 ? static_cast<float>(sum / count) : 0.0F;
-            for (std::size_t i = first_point; i < end; ++i) {
-                if (col->cls[i] == PointClass::kGround) {
-                    col->roughness[i] = std::max(col->roughness[i], variance);
-                }
+            for (std::size_t k = first_ground; k < end; ++k) {
+                roughness[g[k]] = std::max(roughness[g[k]], variance);
             }
             RoughnessWindow w;
             w.column = column;
