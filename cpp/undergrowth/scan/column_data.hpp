@@ -141,12 +141,19 @@ struct ColumnData {
     /// allows: no gap between neighbouring ground-level returns exceeds `beams` bare-ground beam
     /// gaps plus `slack` [m]. A surface riding on opaque grass tops fails this.
     bool SurfaceSeen(std::size_t i, float before, float after, float beams, float slack) const;
+    // (Each a range of consecutive class values, tested by one unsigned comparison: GCC tests
+    // the equalities one by one, in the hot loops of several stages.)
     bool IsGroundLevel(std::size_t i) const {
-        return cls[i] == PointClass::kGround || cls[i] == PointClass::kBeneathGround;
+        static_assert(static_cast<int>(PointClass::kBeneathGround) ==
+                      static_cast<int>(PointClass::kGround) + 1);
+        return static_cast<unsigned>(cls[i]) - static_cast<unsigned>(PointClass::kGround) < 2U;
     }
     bool IsAbove(std::size_t i) const {
-        return cls[i] == PointClass::kNearGround || cls[i] == PointClass::kFarGround ||
-               cls[i] == PointClass::kSky;
+        static_assert(static_cast<int>(PointClass::kFarGround) ==
+                          static_cast<int>(PointClass::kNearGround) + 1 &&
+                      static_cast<int>(PointClass::kSky) ==
+                          static_cast<int>(PointClass::kNearGround) + 2);
+        return static_cast<unsigned>(cls[i]) - static_cast<unsigned>(PointClass::kNearGround) < 3U;
     }
 };
 
