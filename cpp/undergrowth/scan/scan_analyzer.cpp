@@ -329,7 +329,7 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
         ground_distance[idx] = height[i];
         column[idx] = key;
         obstacle[idx] = static_cast<std::uint8_t>(verdict[i]);
-        critical[idx] = IsCritical(verdict[i]) ? 1 : 0;
+        critical[idx] = IsCriticalByTable(verdict[i]) ? 1 : 0;
         rating[idx] = severity[i];
         cluster[idx] = id[i] >= 0 ? id[i] + first_id : -1;
         if (cls[i] == PointClass::kGround) {
