@@ -160,29 +160,30 @@ void ExtractRepresentatives(const PlanePoint* points, std::size_t n, PlanePoint 
 }
 
 void DropFloatingRepresentatives(const PlanePoint* points, std::size_t n, float sensor_z,
-                                 float tolerance, std::vector<std::int32_t>* reps,
-                                 std::vector<float>* scratch) {
+                                 float tolerance, std::vector<std::int32_t>* reps) {
     if (reps->empty() || n == 0) return;
-    // lowest[j]: the least slope (z - sensor_z) / s of the lines of sight to points j..n-1.
-    std::vector<float>& lowest = *scratch;
-    lowest.resize(n + 1);  // every one written below
-    lowest[n] = std::numeric_limits<float>::infinity();
-    for (std::size_t j = n; j-- > 0;) {
-        const float m = points[j].s > 0.0F ? (points[j].z - sensor_z) / points[j].s
-                                           : std::numeric_limits<float>::infinity();
-        lowest[j] = std::min(lowest[j + 1], m);
-    }
+    // One sweep back from the far end: before each representative is judged, the points beyond
+    // it join `lowest`, the least slope (z - sensor_z) / s of the lines of sight to them (the
+    // same minimum, taken in the same order, as a suffix-minimum table, without the table and
+    // the second sweep to look it up). The kept representatives gather at the back, in order.
     constexpr float kBeyond = 0.05F;  // [m] a return this far past r along s, at least
-    std::size_t j = 0;                // first point beyond the current representative
-    std::size_t kept = 0;
-    for (const std::int32_t r : *reps) {
-        const PlanePoint& p = points[static_cast<std::size_t>(r)];
-        while (j < n && !(points[j].s > p.s + kBeyond)) ++j;
-        const float beam = sensor_z + lowest[j] * p.s;       // the lowest beam beyond, at p.s
+    std::vector<std::int32_t>& r = *reps;
+    float lowest = std::numeric_limits<float>::infinity();
+    std::size_t j = n;  // first point beyond the current representative
+    std::size_t kept = r.size();
+    for (std::size_t k = r.size(); k-- > 0;) {
+        const PlanePoint& p = points[static_cast<std::size_t>(r[k])];
+        for (; j > 0 && points[j - 1].s > p.s + kBeyond; --j) {
+            const PlanePoint& q = points[j - 1];
+            const float m =
+                q.s > 0.0F ? (q.z - sensor_z) / q.s : std::numeric_limits<float>::infinity();
+            lowest = std::min(lowest, m);
+        }
+        const float beam = sensor_z + lowest * p.s;          // the lowest beam beyond, at p.s
         if (p.s > 0.0F && p.z - beam > tolerance) continue;  // a beam passed beneath it
-        (*reps)[kept++] = r;
+        r[--kept] = r[k];                                    // kept > k: that slot was read already
     }
-    reps->resize(kept);
+    r.erase(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(kept));
 }
 
 void GroundProfile::Reset(PlanePoint gr0) {

@@ -63,10 +63,9 @@ void ExtractRepresentatives(const PlanePoint* points, std::size_t n, PlanePoint 
 /// r's s, r floats over free space: the underside of a canopy, or a branch, that the search
 /// stepped onto across a shadow. Real ground, ledges and rock tops are never undercut that
 /// way: whatever is seen beyond them is seen over them. Linear: the lowest line of sight beyond
-/// each point is a suffix minimum of (q.z - sensor_z) / q.s.
+/// each point is a suffix minimum of (q.z - sensor_z) / q.s. `points` ascend in s too.
 void DropFloatingRepresentatives(const PlanePoint* points, std::size_t n, float sensor_z,
-                                 float tolerance, std::vector<std::int32_t>* reps,
-                                 std::vector<float>* scratch);
+                                 float tolerance, std::vector<std::int32_t>* reps);
 
 /// Thresholds of the five classes (Fig. 3), as heights over the load-bearing surface.
 struct ClassBands {

@@ -283,8 +283,7 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
     search.gap_above = sensor.z;  // the gap rule judges points hit by rising beams
     ExtractRepresentatives(col.p.data(), n, gr0, search, &reps_, &rep_scratch_);
     // (Beyond the paper: no representative may float over a beam that passed beneath it.)
-    DropFloatingRepresentatives(col.p.data(), n, col.sensor_z, params_.floating_margin, &reps_,
-                                &col.scratch);
+    DropFloatingRepresentatives(col.p.data(), n, col.sensor_z, params_.floating_margin, &reps_);
     col.profile.Reset(gr0);
     col.profile.AppendAll(col.p.data(), reps_);
     // 4. The five classes by height over the surface (Fig. 3), after the refinements of the

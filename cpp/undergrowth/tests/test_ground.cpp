@@ -144,8 +144,7 @@ TEST(Ground, RepresentativesABeamPassedBeneathAreDropped) {
     pts.push_back({19.4F, -1.5F});  // ground beyond, seen beneath them
     std::vector<std::int32_t> reps;
     for (std::int32_t k = 0; k < static_cast<std::int32_t>(pts.size()); ++k) reps.push_back(k);
-    std::vector<float> scratch;
-    DropFloatingRepresentatives(pts.data(), pts.size(), sensor_z, 0.5F, &reps, &scratch);
+    DropFloatingRepresentatives(pts.data(), pts.size(), sensor_z, 0.5F, &reps);
     EXPECT_EQ(std::count(reps.begin(), reps.end(), first_canopy), 0);
     EXPECT_EQ(std::count(reps.begin(), reps.end(), first_canopy + 1), 0);
     EXPECT_EQ(reps.size(), pts.size() - 2);  // the ground, near and far, stays
@@ -171,18 +170,17 @@ TEST(Ground, GroundSeenOverIsNeverDropped) {
     std::vector<std::int32_t> reps;
     for (std::int32_t k = 0; k < static_cast<std::int32_t>(pts.size()); ++k) reps.push_back(k);
     const std::size_t all = reps.size();
-    std::vector<float> scratch;
-    DropFloatingRepresentatives(pts.data(), pts.size(), sensor_z, 0.5F, &reps, &scratch);
+    DropFloatingRepresentatives(pts.data(), pts.size(), sensor_z, 0.5F, &reps);
     EXPECT_EQ(reps.size(), all);
     // Grass tops 0.4 m up over ground that a beam reached 1 m farther: within the margin.
     std::vector<PlanePoint> grass = {{3.0F, 0.4F}, {3.2F, 0.4F}, {4.2F, 0.0F}};
     std::vector<std::int32_t> grass_reps = {0, 1, 2};
-    DropFloatingRepresentatives(grass.data(), grass.size(), sensor_z, 0.5F, &grass_reps, &scratch);
+    DropFloatingRepresentatives(grass.data(), grass.size(), sensor_z, 0.5F, &grass_reps);
     EXPECT_EQ(grass_reps.size(), 3U);
     // The same tops 1 m up float beyond the margin.
     grass = {{3.0F, 1.0F}, {3.2F, 1.0F}, {4.2F, 0.0F}};
     grass_reps = {0, 1, 2};
-    DropFloatingRepresentatives(grass.data(), grass.size(), sensor_z, 0.5F, &grass_reps, &scratch);
+    DropFloatingRepresentatives(grass.data(), grass.size(), sensor_z, 0.5F, &grass_reps);
     EXPECT_EQ(grass_reps, std::vector<std::int32_t>{2});
 }
 
