@@ -60,11 +60,13 @@ void FlagBeneathRegions(ColumnData* col, const AnalysisParams& a) {
 
 void FlagSteepDescents(ColumnData* col, const AnalysisParams& a) {
     const auto& nodes = col->profile.Nodes();
+    // The first point at or past nodes[k]: found only for the (few) steep segments, by a sweep
+    // that resumes where the last one stopped, as the nodes ascend in s.
     std::size_t i = 0;
     for (std::size_t k = 0; k + 1 < nodes.size(); ++k) {
         const float run = nodes[k + 1].s - nodes[k].s;
-        while (i < col->size() && col->p[i].s < nodes[k].s) ++i;
         if (!(nodes[k].z - nodes[k + 1].z > a.tan_descent * run)) continue;
+        while (i < col->size() && col->p[i].s < nodes[k].s) ++i;
         for (std::size_t m = i; m < col->size() && col->p[m].s <= nodes[k + 1].s; ++m) {
             if (col->IsGroundLevel(m)) col->flags[m] |= kFlagNegative;
         }
