@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "undergrowth/core/fast_math.hpp"
@@ -38,12 +39,18 @@ Line Fit(const std::vector<PlanePoint>& nodes, std::size_t first, std::size_t la
 
 void FlagBeneathRegions(ColumnData* col, const AnalysisParams& a) {
     const std::size_t n = col->size();
-    std::size_t i = 0;
-    while (i < n) {
-        if (col->cls[i] != PointClass::kBeneathGround) {
-            ++i;
-            continue;
-        }
+    if (n == 0) return;  // (memchr wants a valid pointer even for no bytes)
+    // The next BENEATH_GROUND point at or after `from` (n if none), by memchr over the class
+    // bytes: it scans many at a time, and most of a column is not beneath the ground.
+    static_assert(sizeof(PointClass) == 1);
+    const PointClass* const cls = col->cls.data();
+    auto next_beneath = [cls, n](std::size_t from) {
+        const void* hit =
+            std::memchr(cls + from, static_cast<int>(PointClass::kBeneathGround), n - from);
+        return hit == nullptr ? n
+                              : static_cast<std::size_t>(static_cast<const PointClass*>(hit) - cls);
+    };
+    for (std::size_t i = next_beneath(0); i < n;) {
         std::size_t last = i;  // last beneath point of the region
         std::size_t j = i + 1;
         for (; j < n && col->cls[j] != PointClass::kGround; ++j) {
@@ -54,7 +61,7 @@ void FlagBeneathRegions(ColumnData* col, const AnalysisParams& a) {
                 if (col->cls[m] == PointClass::kBeneathGround) col->flags[m] |= kFlagNegative;
             }
         }
-        i = j;
+        i = j < n ? next_beneath(j) : n;
     }
 }
 
