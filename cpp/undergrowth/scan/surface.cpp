@@ -132,12 +132,14 @@ bool RaisedGroundPersists(const ColumnData& col, std::int32_t top, PlanePoint lo
 
 void MarkSteps(ColumnData* col, const AnalysisParams& a) {
     const auto& nodes = col->profile.Nodes();
+    // The first point at or past lo: found only for the (few) segments rising by more than a
+    // step, by a sweep that resumes where the last one stopped, as the nodes ascend in s.
     std::size_t i = 0;
     for (std::size_t k = 0; k + 1 < nodes.size(); ++k) {
         const PlanePoint lo = nodes[k];
         const PlanePoint hi = nodes[k + 1];
-        while (i < col->size() && col->p[i].s < lo.s) ++i;  // a vertical face shares lo's s
         if (!(hi.z - lo.z > a.max_step)) continue;
+        while (i < col->size() && col->p[i].s < lo.s) ++i;  // a vertical face shares lo's s
         const Face f = FaceOf(*col, i, lo, hi, a);
         // The face must rise steeply; only where the beams are too sparse to put two returns
         // on it (a VLP-16 at range) is a single return taken on trust.
