@@ -63,6 +63,22 @@ enum PointFlag : std::uint8_t {
     kFlagOccluder = 1U << 5U,  ///< V-C: was surface on top of an object with a shadow behind.
 };
 
+// (Each a range of consecutive class values, tested by one unsigned comparison: GCC tests
+// the equalities one by one, in the hot loops of several stages.)
+/// GROUND or BENEATH_GROUND.
+inline bool IsGroundLevelClass(PointClass c) {
+    static_assert(static_cast<int>(PointClass::kBeneathGround) ==
+                  static_cast<int>(PointClass::kGround) + 1);
+    return static_cast<unsigned>(c) - static_cast<unsigned>(PointClass::kGround) < 2U;
+}
+/// NEAR_GROUND, FAR_GROUND or SKY.
+inline bool IsAboveClass(PointClass c) {
+    static_assert(
+        static_cast<int>(PointClass::kFarGround) == static_cast<int>(PointClass::kNearGround) + 1 &&
+        static_cast<int>(PointClass::kSky) == static_cast<int>(PointClass::kNearGround) + 2);
+    return static_cast<unsigned>(c) - static_cast<unsigned>(PointClass::kNearGround) < 3U;
+}
+
 /// One column, sorted ascending by s.
 struct ColumnData {
     float sensor_z = 0.0F;      ///< [m] sensor height, gravity-aligned vehicle frame.
@@ -142,20 +158,8 @@ struct ColumnData {
     /// allows: no gap between neighbouring ground-level returns exceeds `beams` bare-ground beam
     /// gaps plus `slack` [m]. A surface riding on opaque grass tops fails this.
     bool SurfaceSeen(std::size_t i, float before, float after, float beams, float slack) const;
-    // (Each a range of consecutive class values, tested by one unsigned comparison: GCC tests
-    // the equalities one by one, in the hot loops of several stages.)
-    bool IsGroundLevel(std::size_t i) const {
-        static_assert(static_cast<int>(PointClass::kBeneathGround) ==
-                      static_cast<int>(PointClass::kGround) + 1);
-        return static_cast<unsigned>(cls[i]) - static_cast<unsigned>(PointClass::kGround) < 2U;
-    }
-    bool IsAbove(std::size_t i) const {
-        static_assert(static_cast<int>(PointClass::kFarGround) ==
-                          static_cast<int>(PointClass::kNearGround) + 1 &&
-                      static_cast<int>(PointClass::kSky) ==
-                          static_cast<int>(PointClass::kNearGround) + 2);
-        return static_cast<unsigned>(cls[i]) - static_cast<unsigned>(PointClass::kNearGround) < 3U;
-    }
+    bool IsGroundLevel(std::size_t i) const { return IsGroundLevelClass(cls[i]); }
+    bool IsAbove(std::size_t i) const { return IsAboveClass(cls[i]); }
 };
 
 /// IsCritical of every Obstacle value, tabled at compile time from IsCritical itself: the

@@ -156,14 +156,19 @@ void FlagHoles(ColumnData* col, const AnalysisParams& a) {
     const std::size_t n = col->size();
     std::ptrdiff_t prev = -1;  // previous ground-level point
     bool above_between = false;
+    // The sweep reads through pointers and a length taken once: to the compiler, the calls and
+    // flag stores below could change the vectors and `a`, to be reloaded at every point.
+    const PointClass* const cls = col->cls.data();
+    const PlanePoint* const pts = col->p.data();
+    const float d_neg = a.negative_length;
     for (std::size_t b = 0; b < n; ++b) {
-        if (col->IsAbove(b)) above_between = true;
-        if (!col->IsGroundLevel(b)) continue;
+        const PointClass c = cls[b];
+        if (IsAboveClass(c)) above_between = true;
+        if (!IsGroundLevelClass(c)) continue;
         // The bare-ground gap is never negative, so a gap within d_neg needs no more thought.
         // Returns above the ground between (grass, a rock) may cast the gap, a shadow; see
         // below for the one such gap that is a hole.
-        if (prev >= 0 &&
-            col->p[b].s - col->p[static_cast<std::size_t>(prev)].s > a.negative_length) {
+        if (prev >= 0 && pts[b].s - pts[static_cast<std::size_t>(prev)].s > d_neg) {
             const auto e = static_cast<std::size_t>(prev);
             const PlanePoint edge = col->p[e];
             const PlanePoint far = col->p[b];
