@@ -59,24 +59,23 @@ std::int32_t Undercut(const PlanePoint* points, std::int32_t count, std::int32_t
 }
 
 // key[k] = z + tan_climb * s and lower[k], the nearest index after k with a smaller key
-// (count where there is none), by one sweep with a stack.
+// (count where there is none), by one sweep back. The stack of that sweep needs no array of its
+// own: from k + 1 down it is the chain k + 1, lower[k + 1], lower[lower[k + 1]], ..., count,
+// and popping is following lower.
 void NextLower(const PlanePoint* points, std::int32_t count, double tan_climb,
                RepresentativeScratch* scratch) {
     const auto n = static_cast<std::size_t>(count);
     scratch->key.resize(n);
     scratch->lower.resize(n);
-    scratch->stack.resize(n);
     double* key = scratch->key.data();
     std::int32_t* lower = scratch->lower.data();
-    std::int32_t* stack = scratch->stack.data();
     for (std::size_t k = 0; k < n; ++k) {
         key[k] = static_cast<double>(points[k].z) + tan_climb * static_cast<double>(points[k].s);
     }
-    std::size_t top = 0;  // stack[0, top): indices with strictly increasing keys, top last
     for (std::int32_t k = count; k-- > 0;) {
-        while (top > 0 && key[stack[top - 1]] >= key[k]) --top;
-        lower[k] = top > 0 ? stack[top - 1] : count;
-        stack[top++] = k;
+        std::int32_t j = k + 1;  // the stack's top
+        while (j < count && key[j] >= key[k]) j = lower[j];
+        lower[k] = j;
     }
 }
 

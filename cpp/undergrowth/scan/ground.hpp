@@ -49,7 +49,6 @@ struct RepresentativeSearch {
 struct RepresentativeScratch {
     std::vector<double> key;
     std::vector<std::int32_t> lower;
-    std::vector<std::int32_t> stack;
 };
 void ExtractRepresentatives(const PlanePoint* points, std::size_t n, PlanePoint gr0,
                             const RepresentativeSearch& search, std::vector<std::int32_t>* reps,
