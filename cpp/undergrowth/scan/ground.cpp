@@ -248,6 +248,9 @@ void GroundProfile::SlopesAlong(const PlanePoint* points, std::size_t n, float* 
     const std::size_t m = nodes_.size();
     const float first = m > 0 ? nodes[0].s : 0.0F;
     std::size_t k = 0;  // SegmentAt's segment: nodes[k].s <= s < nodes[k + 1].s, clamped
+    // The segment's slope, computed once per segment rather than once per point on it.
+    std::size_t slope_of = m;  // the segment `rise` belongs to (m: none yet)
+    float rise = 0.0F;
     for (std::size_t i = 0; i < n; ++i) {
         if (only != nullptr && only[i] != PointClass::kGround) continue;
         const float s = points[i].s;
@@ -256,9 +259,13 @@ void GroundProfile::SlopesAlong(const PlanePoint* points, std::size_t n, float* 
             continue;
         }
         while (k + 2 < m && !(s < nodes[k + 1].s)) ++k;
-        const PlanePoint& a = nodes[k];
-        const PlanePoint& b = nodes[k + 1];
-        slope[i] = (b.z - a.z) / (b.s - a.s);
+        if (k != slope_of) {
+            const PlanePoint& a = nodes[k];
+            const PlanePoint& b = nodes[k + 1];
+            rise = (b.z - a.z) / (b.s - a.s);
+            slope_of = k;
+        }
+        slope[i] = rise;
     }
 }
 
