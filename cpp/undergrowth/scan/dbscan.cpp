@@ -82,9 +82,19 @@ struct Forest {
         parent.resize(n);
         for (std::size_t k = 0; k < n; ++k) parent[k] = static_cast<std::uint32_t>(k);
     }
+    // Path halving, stopping one step early: most lookups start at a root or a root's child,
+    // and those return after two loads and no store (halving a root's child rewrites its
+    // parent with the same root). The trees, and so every later lookup, are as before.
     std::uint32_t Find(std::uint32_t x) {
-        while (parent[x] != x) x = parent[x] = parent[parent[x]];
-        return x;
+        std::uint32_t* const up = parent.data();
+        for (;;) {
+            const std::uint32_t p = up[x];
+            if (p == x) return x;
+            const std::uint32_t g = up[p];
+            if (g == p) return p;
+            up[x] = g;
+            x = g;
+        }
     }
     void Join(std::uint32_t x, std::uint32_t y) { parent[Find(x)] = Find(y); }
 };
