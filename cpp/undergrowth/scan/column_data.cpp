@@ -50,6 +50,13 @@ AnalysisParams AnalysisParams::From(const Config& c) {
 }
 
 void ColumnData::ResetPerPoint(const float* elevations) {
+    ResetPerPoint(elevations, -std::numeric_limits<float>::infinity());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        top_elevation = std::max(top_elevation, elevation[i]);
+    }
+}
+
+void ColumnData::ResetPerPoint(const float* elevations, float top) {
     const std::size_t n = p.size();
     height.assign(n, std::numeric_limits<float>::quiet_NaN());
     cls.assign(n, PointClass::kUnknown);
@@ -60,14 +67,13 @@ void ColumnData::ResetPerPoint(const float* elevations) {
     rating.assign(n, 0.0F);
     windows.clear();
     arrival.clear();
-    top_elevation = -std::numeric_limits<float>::infinity();
+    top_elevation = top;
     if (elevations == nullptr) {
         elevation.resize(n);
         for (std::size_t i = 0; i < n; ++i) elevation[i] = FastAtan2(p[i].z - sensor_z, p[i].s);
     } else if (elevations != elevation.data()) {  // else already in place
         elevation.assign(elevations, elevations + n);
     }
-    for (std::size_t i = 0; i < n; ++i) top_elevation = std::max(top_elevation, elevation[i]);
 }
 
 void ColumnData::Classify(const ClassBands& bands) {

@@ -134,6 +134,10 @@ struct ColumnData {
     /// FastAtan2(p[i].z - sensor_z, p[i].s) computed by the caller; they may already be in
     /// place: elevations == elevation.data(), sized).
     void ResetPerPoint(const float* elevations = nullptr);
+    /// As ResetPerPoint(elevations) with their highest value, std::max over i = 0..n-1,
+    /// given: a caller that writes the elevations in a pass of its own takes the maximum
+    /// there, and spares the pass over them that finds it.
+    void ResetPerPoint(const float* elevations, float top);
     /// Recomputes height and class of every point from the profile (flags stay).
     void Classify(const ClassBands& bands);
 

@@ -260,12 +260,15 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
     ColumnData& col = col_;
     col.sensor_z = sensor_z;
     col.p.resize(n);
-    col.elevation.resize(n);  // in place, for ResetPerPoint
+    col.elevation.resize(n);                              // in place, for ResetPerPoint
+    float top = -std::numeric_limits<float>::infinity();  // taken here, which spares a pass
     for (std::size_t i = 0; i < n; ++i) {
         col.p[i] = sorted_[i].p;
-        col.elevation[i] = arrival_elevation_[static_cast<std::size_t>(sorted_[i].index)];
+        const float e = arrival_elevation_[static_cast<std::size_t>(sorted_[i].index)];
+        col.elevation[i] = e;
+        top = std::max(top, e);
     }
-    col.ResetPerPoint(col.elevation.data());
+    col.ResetPerPoint(col.elevation.data(), top);
     col.arrival.resize(n);  // for the stages that sort points by elevation
     for (std::size_t i = 0; i < n; ++i) {
         col.arrival[static_cast<std::size_t>(sorted_[i].index)] = static_cast<std::uint32_t>(i);

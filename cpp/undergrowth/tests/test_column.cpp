@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -150,6 +151,29 @@ TEST(ColumnData, BeamSpacingFromArrivalOrderEqualsTheGeneralSort) {
         ASSERT_EQ(col.beam_elevation, ref.beam_elevation) << "trial " << trial;
         ASSERT_EQ(col.beam_gap, ref.beam_gap) << "trial " << trial;
         ASSERT_EQ(col.beam_lut, ref.beam_lut) << "trial " << trial;
+    }
+}
+
+// The caller that hands over the elevations' maximum gets the column the one-argument reset
+// computes itself.
+TEST(ColumnData, ResetWithTheTopGivenEqualsTheComputedTop) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(0.0F, 1.0F);
+    for (int n : {0, 1, 2, 17, 300}) {
+        ColumnData ref;
+        ref.sensor_z = 1.7F;
+        for (int k = 0; k < n; ++k) ref.p.push_back({1.0F + 40.0F * u(rng), 4.0F * u(rng) - 1.0F});
+        ref.ResetPerPoint();
+        ColumnData col;
+        col.sensor_z = ref.sensor_z;
+        col.p = ref.p;
+        float top = -std::numeric_limits<float>::infinity();
+        for (float e : ref.elevation) top = std::max(top, e);
+        col.ResetPerPoint(ref.elevation.data(), top);
+        ASSERT_EQ(col.elevation, ref.elevation) << n;
+        ASSERT_EQ(col.top_elevation, ref.top_elevation) << n;
+        ASSERT_EQ(col.size(), ref.size()) << n;
+        ASSERT_EQ(col.cluster, ref.cluster) << n;
     }
 }
 
