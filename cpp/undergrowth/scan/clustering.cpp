@@ -162,7 +162,7 @@ void JudgePermeability(const ColumnData& col, const AnalysisParams& a,
 
 // Contacts and evidence of every cluster.
 std::vector<ClusterInfo> Describe(const ColumnData& col, const AnalysisParams& a, int clusters,
-                                  std::vector<std::uint32_t>* ground_scratch) {
+                                  const std::vector<std::uint32_t>& ground) {
     std::vector<ClusterInfo> info(static_cast<std::size_t>(clusters));
     // The column's top beam: a solid that fills it may reach higher than the sensor sees, so it
     // counts as touching the sky (a trunk seen by an HDL-64, whose top beam is +2 deg). Only a
@@ -171,13 +171,6 @@ std::vector<ClusterInfo> Describe(const ColumnData& col, const AnalysisParams& a
     const float top = col.top_elevation;
     const float fov_top = top - 0.5F * col.SpacingAt(top);
     const bool fills_fov = top >= 0.0F && top < 1.2F;
-    std::vector<std::uint32_t>& ground = *ground_scratch;
-    ground.resize(col.size());  // (written by index: push_back's growth check costs more)
-    std::size_t grounds = 0;
-    for (std::size_t i = 0; i < col.size(); ++i) {
-        if (col.cls[i] == PointClass::kGround) ground[grounds++] = static_cast<std::uint32_t>(i);
-    }
-    ground.resize(grounds);
     for (std::size_t i = 0; i < col.size(); ++i) {
         if (col.cluster[i] < 0) continue;
         ClusterInfo& c = info[static_cast<std::size_t>(col.cluster[i])];
@@ -236,7 +229,8 @@ std::vector<ClusterInfo> Describe(const ColumnData& col, const AnalysisParams& a
 int ClusterAndJudge(ColumnData* col, const AnalysisParams& a) {
     if (col->size() == 0) return 0;
     const int clusters = RangeDbscan(col, a);
-    const std::vector<ClusterInfo> info = Describe(*col, a, clusters, &col->ground_scratch);
+    // The GROUND list ComputeRoughness built, when it ran on these classes.
+    const std::vector<ClusterInfo> info = Describe(*col, a, clusters, col->ListGround());
     // The cluster rules, then the V-C verdicts that override them; negative regions get
     // clusters of their own (point by point: a point's verdicts need only its predecessor's).
     std::int32_t next = clusters;

@@ -67,6 +67,7 @@ void ColumnData::ResetPerPoint(const float* elevations, float top) {
     rating.assign(n, 0.0F);
     windows.clear();
     arrival.clear();
+    ground_listed = false;
     top_elevation = top;
     if (elevations == nullptr) {
         elevation.resize(n);
@@ -78,12 +79,26 @@ void ColumnData::ResetPerPoint(const float* elevations, float top) {
 
 void ColumnData::Classify(const ClassBands& bands) {
     ClassifyColumn(p.data(), p.size(), profile, bands, height.data(), cls.data());
+    ground_listed = false;
     const auto& nodes = profile.NodePoints();
     for (std::int32_t k : nodes) {
         if (k < 0) continue;
         height[static_cast<std::size_t>(k)] = 0.0F;
         cls[static_cast<std::size_t>(k)] = PointClass::kGround;
     }
+}
+
+const std::vector<std::uint32_t>& ColumnData::ListGround() {
+    if (ground_listed) return ground_scratch;
+    std::vector<std::uint32_t>& ground = ground_scratch;
+    ground.resize(size());  // (written by index: push_back's growth check costs more)
+    std::size_t grounds = 0;
+    for (std::size_t i = 0; i < size(); ++i) {
+        if (cls[i] == PointClass::kGround) ground[grounds++] = static_cast<std::uint32_t>(i);
+    }
+    ground.resize(grounds);
+    ground_listed = true;
+    return ground;
 }
 
 float ColumnData::SensorHeightOver(float s, float extrapolation) const {

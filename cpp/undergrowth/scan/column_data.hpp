@@ -116,7 +116,11 @@ struct ColumnData {
     std::vector<std::uint32_t> index_scratch;  ///< reused by stages
     std::vector<std::uint32_t> queue_scratch;
     std::vector<std::uint32_t> neighbour_scratch;
-    std::vector<std::uint32_t> ground_scratch;  ///< GROUND points' indices (cluster contacts)
+    /// The GROUND points' indices, ascending, while ground_listed (see ListGround).
+    std::vector<std::uint32_t> ground_scratch;
+    /// Whether ground_scratch lists the GROUND points of cls as it is. ResetPerPoint and
+    /// Classify clear it; anything else that changes cls must clear it too.
+    bool ground_listed = false;
     std::vector<std::uint8_t> byte_scratch;
     std::vector<Radius> radius;  ///< per point, set by RangeDbscan
     /// The points' indices in the order the sensor delivered them (set by the caller after
@@ -140,6 +144,10 @@ struct ColumnData {
     void ResetPerPoint(const float* elevations, float top);
     /// Recomputes height and class of every point from the profile (flags stay).
     void Classify(const ClassBands& bands);
+    /// The GROUND points' indices, ascending (ground_scratch): built on the first call after
+    /// cls changed, then kept, so ComputeRoughness and the cluster contacts after it share one
+    /// pass over the classes.
+    const std::vector<std::uint32_t>& ListGround();
 
     /// Elevation angle [rad] of point i seen from the sensor (0: horizontal, negative: down).
     float Elevation(std::size_t i) const { return elevation[i]; }

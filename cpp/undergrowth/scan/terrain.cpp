@@ -247,12 +247,8 @@ void ComputeRoughness(ColumnData* col, const AnalysisParams& a, std::int32_t col
     // The windows look at GROUND points only: their indices, gathered once, let the sweeps
     // below step over them alone (about half a column) instead of testing every point's class
     // in every window it lies in. (Same points in the same order: the same sums.)
-    std::vector<std::uint32_t>& ground = col->ground_scratch;
-    ground.resize(col->size());  // (written by index: push_back's growth check costs more)
-    std::size_t grounds = 0;
-    for (std::size_t i = 0; i < col->size(); ++i) {
-        if (col->cls[i] == PointClass::kGround) ground[grounds++] = static_cast<std::uint32_t>(i);
-    }
+    const std::vector<std::uint32_t>& ground = col->ListGround();
+    const std::size_t grounds = ground.size();
     const PlanePoint* const p = col->p.data();
     const std::uint32_t* const g = ground.data();
     float* const roughness = col->roughness.data();

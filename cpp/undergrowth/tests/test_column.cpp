@@ -177,5 +177,21 @@ TEST(ColumnData, ResetWithTheTopGivenEqualsTheComputedTop) {
     }
 }
 
+// ListGround keeps its list until the classes are reset, then lists the new GROUND points.
+TEST(ColumnData, GroundListFollowsTheReset) {
+    ColumnData col;
+    col.sensor_z = 1.7F;
+    for (int k = 0; k < 6; ++k) col.p.push_back({1.0F + static_cast<float>(k), 0.0F});
+    col.ResetPerPoint();
+    EXPECT_TRUE(col.ListGround().empty());
+    col.ResetPerPoint();
+    col.cls[1] = col.cls[4] = PointClass::kGround;
+    EXPECT_EQ(col.ListGround(), (std::vector<std::uint32_t>{1, 4}));
+    EXPECT_EQ(col.ListGround(), (std::vector<std::uint32_t>{1, 4}));
+    col.ResetPerPoint();
+    col.cls[0] = PointClass::kGround;
+    EXPECT_EQ(col.ListGround(), (std::vector<std::uint32_t>{0}));
+}
+
 }  // namespace
 }  // namespace undergrowth::scan
