@@ -171,34 +171,50 @@ std::vector<ClusterInfo> Describe(const ColumnData& col, const AnalysisParams& a
     const float top = col.top_elevation;
     const float fov_top = top - 0.5F * col.SpacingAt(top);
     const bool fills_fov = top >= 0.0F && top < 1.2F;
-    for (std::size_t i = 0; i < col.size(); ++i) {
-        if (col.cluster[i] < 0) continue;
-        ClusterInfo& c = info[static_cast<std::size_t>(col.cluster[i])];
-        if (std::isfinite(col.height[i])) c.top = std::max(c.top, col.height[i]);
-        c.z_max = std::max(c.z_max, col.p[i].z);
-        if (col.cls[i] == PointClass::kSky) {
+    // The per-point arrays by pointers taken once, each point's values read once: the flags
+    // stored into `info` are bytes, which may alias anything, so the compiler would reload the
+    // vectors' data pointers after each of them.
+    const std::int32_t* const cluster = col.cluster.data();
+    const float* const height = col.height.data();
+    const PlanePoint* const p = col.p.data();
+    const PointClass* const cls = col.cls.data();
+    const float* const elevation = col.elevation.data();
+    const Radius* const radius = col.radius.data();
+    const std::uint8_t* const flags = col.flags.data();
+    const float trunk_from = a.trunk_from;
+    const std::size_t n = col.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        if (cluster[i] < 0) continue;
+        ClusterInfo& c = info[static_cast<std::size_t>(cluster[i])];
+        const float h = height[i];
+        const PlanePoint q = p[i];
+        const PointClass k = cls[i];
+        if (std::isfinite(h)) c.top = std::max(c.top, h);
+        c.z_max = std::max(c.z_max, q.z);
+        if (k == PointClass::kSky) {
             c.sky = true;
             continue;
         }
-        if (col.cls[i] == PointClass::kNearGround) {
+        const float e = elevation[i];
+        if (k == PointClass::kNearGround) {
             c.ground_contact = true;
         } else {
             c.far = true;
-            c.sky |= fills_fov && col.elevation[i] >= fov_top;
-            if (col.height[i] >= a.trunk_from) {
-                c.trunk_min = std::min(c.trunk_min, col.p[i].s);
-                c.trunk_max = std::max(c.trunk_max, col.p[i].s);
+            c.sky |= fills_fov && e >= fov_top;
+            if (h >= trunk_from) {
+                c.trunk_min = std::min(c.trunk_min, q.s);
+                c.trunk_max = std::max(c.trunk_max, q.s);
             }
         }
         ++c.judged;
-        c.s_min = std::min(c.s_min, col.p[i].s);
-        c.s_max = std::max(c.s_max, col.p[i].s);
-        c.z_min = std::min(c.z_min, col.p[i].z);
-        c.d_min = std::min(c.d_min, col.height[i]);
-        c.eps = std::max(c.eps, col.radius[i].eps);
-        c.flexible += (col.flags[i] & kFlagFlexible) != 0 ? 1 : 0;
-        c.e_min = std::min(c.e_min, col.elevation[i]);
-        c.e_max = std::max(c.e_max, col.elevation[i]);
+        c.s_min = std::min(c.s_min, q.s);
+        c.s_max = std::max(c.s_max, q.s);
+        c.z_min = std::min(c.z_min, q.z);
+        c.d_min = std::min(c.d_min, h);
+        c.eps = std::max(c.eps, radius[i].eps);
+        c.flexible += (flags[i] & kFlagFlexible) != 0 ? 1 : 0;
+        c.e_min = std::min(c.e_min, e);
+        c.e_max = std::max(c.e_max, e);
         if (!c.ground_contact) c.ground_contact = TouchesGround(col, ground, i);
     }
     for (std::size_t c = 0; c < info.size(); ++c) {
