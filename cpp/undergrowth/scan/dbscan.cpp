@@ -196,7 +196,8 @@ int Number(const std::vector<std::uint32_t>& members, Forest* forest,
 // that no longer grows with the square of a wall's returns.
 class CellLinker {
 public:
-    // Returns false, having done nothing, when the cells would not fit their index.
+    // Returns false, having done nothing, when the cells would not fit their index. `forest`
+    // comes fresh: every member its own root.
     bool Link(const ColumnData& col, const std::vector<std::uint32_t>& members, Forest* forest,
               std::vector<std::uint8_t>* linked) {
         const std::size_t n = members.size();
@@ -263,14 +264,17 @@ public:
         {
             // (Through pointers taken once: to the compiler, each byte stored in `linked` could
             // change the vectors themselves.)
+            // The forest is fresh and the cells disjoint, so every point is still a root and
+            // joining it to its cell's first is setting its parent: the trees Join builds.
             const std::size_t* const begin = cell_begin_.data();
             const Entry* const entry = entries_.data();
             std::uint8_t* const link = linked->data();
+            std::uint32_t* const parent = forest->parent.data();
             for (std::size_t c = 0; c < cells; ++c) {
                 if (begin[c + 1] - begin[c] < 2) continue;
                 const std::uint32_t first = entry[begin[c]].pos;
                 for (std::size_t k = begin[c]; k < begin[c + 1]; ++k) {
-                    forest->Join(entry[k].pos, first);
+                    parent[entry[k].pos] = first;
                     link[entry[k].pos] = 1;
                 }
             }
