@@ -158,18 +158,26 @@ void ByElevation(ColumnData* col, const std::vector<std::uint32_t>& members,
 void LinkGrazing(ColumnData* col, const std::vector<std::uint32_t>& members,
                  const std::vector<std::uint32_t>& order, Forest* forest,
                  std::vector<std::uint8_t>* linked) {
-    for (std::size_t k = 1; k < order.size(); ++k) {
-        const std::uint32_t u = order[k - 1];
-        const std::uint32_t v = order[k];
-        const PlanePoint p = col->p[members[u]];
-        const PlanePoint q = col->p[members[v]];
-        const float eps = std::max(col->radius[members[u]].eps, col->radius[members[v]].eps);
+    // (Through pointers taken once: to the compiler, each byte stored in `linked` could change
+    // the vectors themselves.)
+    const PlanePoint* const pts = col->p.data();
+    const Radius* const radius = col->radius.data();
+    const std::uint32_t* const member = members.data();
+    const std::uint32_t* const by_e = order.data();
+    std::uint8_t* const link = linked->data();
+    const std::size_t n = order.size();
+    for (std::size_t k = 1; k < n; ++k) {
+        const std::uint32_t u = by_e[k - 1];
+        const std::uint32_t v = by_e[k];
+        const PlanePoint p = pts[member[u]];
+        const PlanePoint q = pts[member[v]];
+        const float eps = std::max(radius[member[u]].eps, radius[member[v]].eps);
         const float ds = std::abs(q.s - p.s);
         if (std::abs(q.z - p.z) > eps || ds <= eps) continue;  // DBSCAN has judged those
         const float gap = col->BareGap(std::min(p.s, q.s), col->sensor_z - std::max(p.z, q.z));
         if (ds > std::min(3.0F * eps, 1.2F * gap)) continue;
         forest->Join(u, v);
-        (*linked)[u] = (*linked)[v] = 1;
+        link[u] = link[v] = 1;
     }
 }
 
