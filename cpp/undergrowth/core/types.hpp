@@ -4,6 +4,8 @@
 // label files, evaluation and users rely on them. Never renumber; only append.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 
 namespace undergrowth {
@@ -30,11 +32,25 @@ enum class Obstacle : std::uint8_t {
     kStep = 7,              ///< Positive step beyond the climbing capability. Critical.
 };
 
-/// True for the obstacle types that must be evaded in any case (DESIGN.md `critical`).
-constexpr bool IsCritical(Obstacle o) {
+namespace detail {
+/// The critical types, the rule itself: INSURMOUNTABLE, OVERHANGING, NEGATIVE and STEP.
+constexpr bool IsCriticalRule(Obstacle o) {
     return o == Obstacle::kInsurmountable || o == Obstacle::kOverhanging ||
            o == Obstacle::kNegative || o == Obstacle::kStep;
 }
+/// The rule for every byte value, tabled at compile time: the per-point loops ask it of every
+/// point, and one load is cheaper than the four comparisons (about nine instructions).
+inline constexpr std::array<bool, 256> kCritical = [] {
+    std::array<bool, 256> table{};
+    for (std::size_t v = 0; v < table.size(); ++v) {
+        table[v] = IsCriticalRule(static_cast<Obstacle>(v));
+    }
+    return table;
+}();
+}  // namespace detail
+
+/// True for the obstacle types that must be evaded in any case (DESIGN.md `critical`).
+constexpr bool IsCritical(Obstacle o) { return detail::kCritical[static_cast<std::uint8_t>(o)]; }
 
 /// How much an obstacle type restricts the robot, for picking the worst of several:
 /// none < harmless overhang < vegetation < tactile < the critical types.

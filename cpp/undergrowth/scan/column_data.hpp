@@ -2,7 +2,6 @@
 // Internal to the scan stage; the public result is ScanResult.
 #pragma once
 
-#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -173,20 +172,6 @@ struct ColumnData {
     bool IsGroundLevel(std::size_t i) const { return IsGroundLevelClass(cls[i]); }
     bool IsAbove(std::size_t i) const { return IsAboveClass(cls[i]); }
 };
-
-/// IsCritical of every Obstacle value, tabled at compile time from IsCritical itself: the
-/// per-point loops look the verdict up by one load instead of the four comparisons (about nine
-/// instructions) GCC makes of it.
-inline constexpr std::array<bool, 256> kCriticalObstacle = [] {
-    std::array<bool, 256> table{};
-    for (std::size_t v = 0; v < table.size(); ++v) {
-        table[v] = IsCritical(static_cast<Obstacle>(v));
-    }
-    return table;
-}();
-inline bool IsCriticalByTable(Obstacle o) {
-    return kCriticalObstacle[static_cast<std::uint8_t>(o)];
-}
 
 /// SpacingAt for elevations that ascend from call to call (a column's points in order of
 /// elevation): the same values by one sweep along the beams instead of a look-up per call.

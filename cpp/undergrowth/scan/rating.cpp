@@ -23,7 +23,7 @@ void RatePoints(ColumnData* col, const AnalysisParams& a, int clusters) {
     for (std::size_t i = 0; i < n; ++i) {
         const Obstacle o = col->obstacle[i];
         float r = 0.0F;
-        if (IsCriticalByTable(o)) {
+        if (IsCritical(o)) {
             r = 1.0F;
         } else if (o == Obstacle::kVegetation || o == Obstacle::kTactile) {
             const std::int32_t c = col->cluster[i];

@@ -103,7 +103,7 @@ void ScanAnalyzer::AnalyzeCloud(const PointsView& points, const Vec3& sensor,
     Gather(points, sensor, columns, /*single_column=*/false, out);
     const DirectionFrom how =
         columns != nullptr ? DirectionFrom::kPoints : DirectionFrom::kBinCentre;
-    ring_frame_ = group_begin_.size() > kRingColumns;  // (it holds the groups' ends too)
+    ring_frame_ = group_begin_.size() - 1 >= kRingColumns;  // (it holds the last group's end)
     for (std::size_t g = 0; g + 1 < group_begin_.size(); ++g) {
         AnalyzeColumn(grouped_.data() + group_begin_[g], grouped_.data() + group_begin_[g + 1],
                       sensor, how, out);
@@ -331,7 +331,7 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
         ground_distance[idx] = height[i];
         column[idx] = key;
         obstacle[idx] = static_cast<std::uint8_t>(verdict[i]);
-        critical[idx] = IsCriticalByTable(verdict[i]) ? 1 : 0;
+        critical[idx] = IsCritical(verdict[i]) ? 1 : 0;
         rating[idx] = severity[i];
         cluster[idx] = id[i] >= 0 ? id[i] + first_id : -1;
         if (cls[i] == PointClass::kGround) {

@@ -24,7 +24,7 @@ namespace undergrowth::scan {
 /// therefore not safe to share one analyzer between threads (make one per thread).
 class ScanAnalyzer {
 public:
-    /// A frame of more columns than this is a ring scanner's (ColumnData::ring_frame): a
+    /// A frame of at least this many columns is a ring scanner's (ColumnData::ring_frame): a
     /// panned line scanner's vertical scans come one at a time, or a few binned together.
     static constexpr std::size_t kRingColumns = 8;
 
