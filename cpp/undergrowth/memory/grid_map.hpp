@@ -116,7 +116,6 @@ struct FrameCell {
     int slopes = 0;
     int roughs = 0;
     std::array<Part, kSlots> parts;
-    bool touched = false;
     bool floating = false;  ///< its ground floats over the ground around it: not ground
 };
 
@@ -283,8 +282,12 @@ private:
     mutable std::vector<std::int32_t> parent_;  // object forest
     std::vector<std::int64_t> object_element_;  // element of each object (merging stays inside)
 
-    std::vector<Cell> cells_;  // per storage field, this frame
+    // This frame's evidence per field it touches: touched_[k] is the storage index of cells_[k],
+    // cell_of_[storage] the k of a touched field, else -1. Compact, in the order the returns
+    // arrive, so the returns of neighbouring columns find their fields' cells in the cache.
+    std::vector<Cell> cells_;
     std::vector<std::size_t> touched_;
+    std::vector<std::int32_t> cell_of_;
     std::unordered_map<std::int64_t, std::int32_t> cluster_objects_;
 };
 

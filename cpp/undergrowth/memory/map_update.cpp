@@ -67,7 +67,7 @@ bool Usable(const float* p) { return InWorld(p[0], p[1], p[2]); }
 }  // namespace
 
 void GridMap::Accumulate(const MapFrame& f) {
-    cells_.resize(fields_.size());
+    cell_of_.resize(fields_.size(), -1);
     for (std::size_t i = 0; i < f.n; ++i) {
         const float* p = f.xyz + 3 * i;
         Index idx;
@@ -76,11 +76,13 @@ void GridMap::Accumulate(const MapFrame& f) {
         const auto obstacle = static_cast<Obstacle>(f.obstacle[i]);
         if (label == PointClass::kUnknown) continue;
         const std::size_t s = Storage(idx);
-        Cell& cell = cells_[s];
-        if (!cell.touched) {
-            cell.touched = true;
+        std::int32_t& k = cell_of_[s];
+        if (k < 0) {  // the field's first return of this frame
+            k = static_cast<std::int32_t>(cells_.size());
+            cells_.emplace_back();
             touched_.push_back(s);
         }
+        Cell& cell = cells_[static_cast<std::size_t>(k)];
         if (obstacle == Obstacle::kNone && label == PointClass::kGround) {
             cell.z += p[2];
             ++cell.ground;
@@ -118,7 +120,9 @@ float GridMap::GroundFloorNear(Index idx) const {
             const float rise = std::isfinite(g.slope) ? std::abs(std::tan(g.slope)) : 0.0F;
             lowest = std::min(lowest, g.elevation + rise * d);
         }
-        const Cell& cell = cells_[s];
+        const std::int32_t k = cell_of_[s];
+        if (k < 0) return;
+        const Cell& cell = cells_[static_cast<std::size_t>(k)];
         if (cell.ground > 0 && !cell.floating) {
             const float slope =
                 cell.slopes > 0 ? static_cast<float>(cell.slope / cell.slopes) : 0.0F;
@@ -131,8 +135,9 @@ float GridMap::GroundFloorNear(Index idx) const {
 
 void GridMap::DropFloatingGround(double sensor_z) {
     const auto height = static_cast<float>(config_.vehicle.height);
-    for (std::size_t s : touched_) {
-        Cell& cell = cells_[s];
+    for (std::size_t k = 0; k < touched_.size(); ++k) {
+        const std::size_t s = touched_[k];
+        Cell& cell = cells_[k];
         const float z = cell.ground > 0 ? static_cast<float>(cell.z / cell.ground)
                                         : -std::numeric_limits<float>::infinity();
         float surface = -std::numeric_limits<float>::infinity();  // under the parts
@@ -286,16 +291,18 @@ void GridMap::Insert(const MapFrame& frame) {
     cluster_objects_.clear();
     Accumulate(frame);
     DropFloatingGround(frame.sensor.z);
-    for (std::size_t s : touched_) {
-        const Cell& cell = cells_[s];
+    for (std::size_t k = 0; k < touched_.size(); ++k) {
+        const std::size_t s = touched_[k];
+        const Cell& cell = cells_[k];
         const Index idx = IndexOfStorage(s);
         UpdateGround(s, cell, frame.stamp);
         UpdateParts(idx, s, cell, frame.stamp);
     }
-    for (std::size_t s : touched_) {  // after every field's ground of this scan is in
-        RefuteNegative(IndexOfStorage(s), s, cells_[s]);
+    for (std::size_t k = 0; k < touched_.size(); ++k) {  // after every field's ground is in
+        RefuteNegative(IndexOfStorage(touched_[k]), touched_[k], cells_[k]);
     }
-    for (std::size_t s : touched_) cells_[s] = Cell{};
+    for (std::size_t s : touched_) cell_of_[s] = -1;
+    cells_.clear();
     touched_.clear();
     // Live objects are at most kSlots per field; compact when the ids run well past that.
     if (parent_.size() > 2 * kSlots * fields_.size() + 4096) {
