@@ -36,23 +36,24 @@ int main(int argc, char** argv) {
     ug::Pipeline pipe(config);
     ug::ColumnsView cols{column.data(), column.size(), 1};
     ug::scan::ScanResult out;
-    std::vector<double> analysis, map, sensors, total;
+    std::vector<double> transform, analysis, map, sensors, total;
     for (int k = 0; k < frames + 3; ++k) {
         double pose[16] = {1, 0, 0, 0.2 * k, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
         ug::StageTiming t;
         pipe.Process(ug::PointsView::Of(xyz.data(), n), pose, column.empty() ? nullptr : &cols,
                      nullptr, 0.1 * k, &out, &t);
         if (k < 3) continue;  // warm-up
+        transform.push_back(t.transform);
         analysis.push_back(t.analysis);
         map.push_back(t.map);
         sensors.push_back(t.sensors);
         total.push_back(t.total);
     }
     std::printf(
-        "%zu points (%s), medians of %d frames: total %.2f ms (analysis %.2f, map %.2f, sensors "
-        "%.2f); map %.1f MiB\n",
+        "%zu points (%s), medians of %d frames: total %.2f ms (transform %.2f, analysis %.2f, map "
+        "%.2f, sensors %.2f); map %.1f MiB\n",
         n, column.empty() ? "binned by azimuth" : "columns given", frames, Median(total),
-        Median(analysis), Median(map), Median(sensors),
+        Median(transform), Median(analysis), Median(map), Median(sensors),
         static_cast<double>(pipe.Map().Bytes()) / (1024.0 * 1024.0));
     return 0;
 }

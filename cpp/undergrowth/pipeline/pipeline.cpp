@@ -64,17 +64,10 @@ void Pipeline::Process(const PointsView& points, const double* world_T_vehicle,
     const Pose mount =
         vehicle_T_sensor != nullptr ? Checked(vehicle_T_sensor, "sensor_pose") : mount_;
     if (!std::isfinite(stamp)) throw std::invalid_argument("stamp: must be finite");
-    // 1. Sensor frame -> gravity-aligned vehicle frame: the mount, then the vehicle's tilt.
+    // 1. Sensor frame -> gravity-aligned vehicle frame: the mount, then the vehicle's tilt;
+    // in the same pass the world points for the map (position + heading * aligned points),
+    // into a buffer that becomes world_ only once the analysis has taken the frame.
     const Pose aligned_T_sensor = pose.Tilt() * mount;
-    const std::size_t n = points.n;
-    aligned_.resize(3 * n);
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-    for (std::size_t i = 0; i < n; ++i) {
-        const Vec3 p{points.At(i, 0), points.At(i, 1), points.At(i, 2)};
-        // NaN, inf and coordinates beyond kMaxCoordinate become NaN: UNKNOWN, never stored.
-        const Vec3 q = InWorld(p.x, p.y, p.z) ? aligned_T_sensor.Apply(p) : Vec3{nan, nan, nan};
-        aligned_[3 * i] = q.x, aligned_[3 * i + 1] = q.y, aligned_[3 * i + 2] = q.z;
-    }
     const Vec3 sensor{aligned_T_sensor.t[0], aligned_T_sensor.t[1], aligned_T_sensor.t[2]};
     const Pose heading = Pose::FromXyzRpy(pose.t[0], pose.t[1], pose.t[2], 0, 0, pose.Yaw());
     const Vec3 sensor_world = heading.Apply(sensor);
@@ -84,18 +77,26 @@ void Pipeline::Process(const PointsView& points, const double* world_T_vehicle,
            << " m";
         throw std::invalid_argument(os.str());
     }
+    const std::size_t n = points.n;
+    aligned_.resize(3 * n);
+    world_next_.resize(3 * n);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec3 p{points.At(i, 0), points.At(i, 1), points.At(i, 2)};
+        // NaN, inf and coordinates beyond kMaxCoordinate become NaN: UNKNOWN, never stored.
+        const Vec3 q = InWorld(p.x, p.y, p.z) ? aligned_T_sensor.Apply(p) : Vec3{nan, nan, nan};
+        aligned_[3 * i] = q.x, aligned_[3 * i + 1] = q.y, aligned_[3 * i + 2] = q.z;
+        const Vec3 w = heading.Apply(q);
+        world_next_[3 * i] = static_cast<float>(w.x);
+        world_next_[3 * i + 1] = static_cast<float>(w.y);
+        world_next_[3 * i + 2] = static_cast<float>(w.z);
+    }
     const auto t1 = Clock::now();
     // 2. The scan analysis (Sec. V), column by column.
     analyzer_.AnalyzeCloud(PointsView::Of(aligned_.data(), n), sensor, columns, out);
     const auto t2 = Clock::now();
-    // 3. The short-term memory (Sec. VI): world points = position + heading * aligned points.
-    world_.resize(3 * n);
-    for (std::size_t i = 0; i < n; ++i) {
-        const Vec3 w = heading.Apply({aligned_[3 * i], aligned_[3 * i + 1], aligned_[3 * i + 2]});
-        world_[3 * i] = static_cast<float>(w.x);
-        world_[3 * i + 1] = static_cast<float>(w.y);
-        world_[3 * i + 2] = static_cast<float>(w.z);
-    }
+    // 3. The short-term memory (Sec. VI).
+    world_.swap(world_next_);
     map_.Recentre(pose.t[0], pose.t[1]);
     memory::MapFrame frame;
     frame.xyz = world_.data();

@@ -56,8 +56,9 @@ private:
     memory::GridMap map_;
     std::vector<sensors::SectorRegion> regions_;
     std::vector<sensors::SectorMap> sensors_;
-    std::vector<double> aligned_;  // gravity-aligned vehicle frame, (n, 3)
-    std::vector<float> world_;     // world frame, (n, 3)
+    std::vector<double> aligned_;    // gravity-aligned vehicle frame, (n, 3)
+    std::vector<float> world_;       // world frame, (n, 3)
+    std::vector<float> world_next_;  // the frame being processed, until its analysis is done
     Pose mount_;
     Pose last_pose_;
 };

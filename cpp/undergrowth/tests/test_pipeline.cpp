@@ -35,6 +35,32 @@ TEST(Pipeline, RejectsPosesThatAreNotRigid) {
         std::invalid_argument);
 }
 
+TEST(Pipeline, ARejectedFrameLeavesTheWorldPointsOfTheLastOne) {
+    Pipeline p{Config()};
+    const double first[] = {3.0, 0.0, -1.4, 4.0, 0.0, -1.4};
+    const std::array<double, 16> pose = Pose::FromXyzRpy(1.0, 2.0, 0.0, 0, 0, 0.3).Matrix();
+    scan::ScanResult out;
+    p.Process(PointsView::Of(first, 2), pose.data(), nullptr, nullptr, 0.0, &out, nullptr);
+    const std::vector<float> seen = p.WorldPoints();
+    ASSERT_EQ(seen.size(), 6U);
+    // One column id for three points: the analysis refuses the frame after the transform ran.
+    const double second[] = {5.0, 0.0, -1.4, 6.0, 0.0, -1.4, 7.0, 0.0, -1.4};
+    const std::int32_t column[] = {0};
+    ColumnsView cols{column, 1, 1};
+    EXPECT_THROW(
+        p.Process(PointsView::Of(second, 3), pose.data(), &cols, nullptr, 0.1, &out, nullptr),
+        std::invalid_argument);
+    EXPECT_EQ(p.WorldPoints(), seen);
+    // The next good frame's world points are its own.
+    p.Process(PointsView::Of(second, 3), pose.data(), nullptr, nullptr, 0.2, &out, nullptr);
+    ASSERT_EQ(p.WorldPoints().size(), 9U);
+    const MountParams m = Config().mount;  // a translation alone
+    const Vec3 w = Pose::FromMatrix(pose.data()).Apply({7.0 + m.x, m.y, -1.4 + m.z});
+    EXPECT_NEAR(p.WorldPoints()[6], w.x, 1e-4);
+    EXPECT_NEAR(p.WorldPoints()[7], w.y, 1e-4);
+    EXPECT_NEAR(p.WorldPoints()[8], w.z, 1e-4);
+}
+
 TEST(Pipeline, RollAndPitchAreRemovedBeforeTheAnalysis) {
     // Flat ground seen by a vehicle pitched 10 degrees nose-up: still all ground.
     Scene2D scene = testing::FlatScene();
