@@ -213,7 +213,7 @@ void GridMap::CompactObjects() {
 std::size_t GridMap::Bytes() const {
     return fields_.size() * (sizeof(Field) + sizeof(float)) +
            (hits_.size() + passes_.size()) * sizeof(std::uint16_t) + element_hits_.size() +
-           parent_.capacity() * sizeof(std::int32_t) +
+           hit_sums_.capacity() * sizeof(std::int32_t) + parent_.capacity() * sizeof(std::int32_t) +
            object_element_.capacity() * sizeof(std::int64_t) +
            cells_.capacity() * sizeof(FrameCell) + touched_.capacity() * sizeof(std::size_t) +
            cell_of_.capacity() * sizeof(std::int32_t);

@@ -251,6 +251,9 @@ private:
     void TracePasses(const MapFrame& frame);
     void TraceBeam(const Vec3& from, const Vec3& to);
     void CountPassAt(std::size_t storage, float z0, float z1);
+    // Whether any element holding a hit lies in field rows r0..r1, columns c0..c1 (either may
+    // reach outside the map), from hit_sums_.
+    bool BoxHoldsHits(long r0, long r1, long c0, long c1) const;
     float Vegetation(const Field& f, int slot, std::size_t s, float* permeability) const;
     // Whether an OVERHANGING part starts within a voxel of the top of the field's
     // ground-contact structure (then it is that structure's upper part), unless it is a branch
@@ -279,6 +282,7 @@ private:
     std::vector<std::uint16_t> hits_;  // voxel counters, Storage * vox_ + k
     std::vector<std::uint16_t> passes_;
     std::vector<std::uint8_t> element_hits_;    // per storage element: any voxel hit
+    std::vector<std::int32_t> hit_sums_;        // summed-area table of them (TracePasses)
     mutable std::vector<std::int32_t> parent_;  // object forest
     std::vector<std::int64_t> object_element_;  // element of each object (merging stays inside)
 

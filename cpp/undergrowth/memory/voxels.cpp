@@ -61,6 +61,10 @@ void GridMap::TraceBeam(const Vec3& from, const Vec3& to) {
     auto r = static_cast<long>(std::floor(va));
     const auto c1 = static_cast<long>(std::floor(ub));
     const auto r1 = static_cast<long>(std::floor(vb));
+    // The traversal stays within the box of its first and last fields (but for rounding where
+    // the return lies on a field's edge), so a box that holds no element with a hit, or lies
+    // outside the map, has nothing to count: about half the beams, over bare ground.
+    if (!BoxHoldsHits(std::min(r, r1), std::max(r, r1), std::min(c, c1), std::max(c, c1))) return;
     const int sc = du > 0 ? 1 : -1;
     const int sr = dv > 0 ? 1 : -1;
     const double inf = 1e30;
@@ -110,8 +114,40 @@ void GridMap::TraceBeam(const Vec3& from, const Vec3& to) {
     }
 }
 
+bool GridMap::BoxHoldsHits(long r0, long r1, long c0, long c1) const {
+    const long n = n_;
+    if (r1 < 0 || c1 < 0 || r0 >= n || c0 >= n) return false;
+    // Field index -> element index is k / e_, as element_of_col_ holds it.
+    auto element = [&](long k) {
+        return static_cast<long>(
+            element_of_col_[static_cast<std::size_t>(std::clamp(k, 0L, n - 1))]);
+    };
+    const long w = n / e_ + 1;
+    const long ra = element(r0);
+    const long rb = element(r1) + 1;
+    const long ca = element(c0);
+    const long cb = element(c1) + 1;
+    const std::int32_t* s = hit_sums_.data();
+    return s[rb * w + cb] - s[ra * w + cb] - s[rb * w + ca] + s[ra * w + ca] > 0;
+}
+
 void GridMap::TracePasses(const MapFrame& frame) {
     if (config_.map.trace_length <= 0.0) return;
+    // Summed-area table of the elements that hold hits, by field-index element (row, column):
+    // hit_sums_[(i + 1) * w + (j + 1)] counts them over rows 0..i and columns 0..j.
+    const long elements = n_ / e_;
+    const long w = elements + 1;
+    hit_sums_.assign(static_cast<std::size_t>(w * w), 0);
+    for (long i = 0; i < elements; ++i) {
+        const auto store_r = static_cast<std::size_t>((i * e_ + row0_) % n_);
+        std::int32_t row = 0;
+        for (long j = 0; j < elements; ++j) {
+            const auto store_c = static_cast<std::size_t>((j * e_ + col0_) % n_);
+            row += element_hits_[element_of_row_[store_r] + element_of_col_[store_c]] != 0 ? 1 : 0;
+            hit_sums_[static_cast<std::size_t>((i + 1) * w + j + 1)] =
+                hit_sums_[static_cast<std::size_t>(i * w + j + 1)] + row;
+        }
+    }
     const auto every = static_cast<std::size_t>(config_.map.trace_every);
     for (std::size_t i = 0; i < frame.n; i += every) {  // the same beams as the hits
         const float* p = frame.xyz + 3 * i;
