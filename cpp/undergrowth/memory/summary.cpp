@@ -25,6 +25,11 @@
 // (LevelAround): a grass front or a rock's face that a scan from afar called a rise. Obstacles
 // the bumper found (MarkCritical) stay critical.
 //
+// A ground-contact part (vegetation, or TACTILE after the rules above) that lies wholly above
+// the robot (SkyMin) over the field's ground as known when the map is read is HARMLESS_OVERHANG,
+// as critical parts are: its scans saw it over a surface since found wrong. Otherwise the robot
+// creeps to test with its bumper a canopy's stray return 5 m up.
+//
 // An OVERHANGING part whose bottom lies no more than one voxel above the top of the field's
 // ground-contact structure (its vegetation or TACTILE part) overhangs nothing: it is the upper
 // part of that structure (a bush's bulging fringe, seen with free space beneath it in one
@@ -165,8 +170,17 @@ Obstacle GridMap::EffectiveType(Index idx, int slot, float* vegetation, float* p
         Bottom(fields_[s], part) > static_cast<float>(config_.SkyMin())) {
         type = Obstacle::kHarmlessOverhang;
     }
-    if (!part.Empty() && (slot == static_cast<int>(Slot::kVegetation) ||
-                          (slot == static_cast<int>(Slot::kSolid) && type == Obstacle::kTactile))) {
+    const bool contact =
+        !part.Empty() && (slot == static_cast<int>(Slot::kVegetation) ||
+                          (slot == static_cast<int>(Slot::kSolid) && type == Obstacle::kTactile));
+    // Ground-contact structure wholly above the robot over the field's ground as now known is
+    // overhead (a canopy's return a scan saw over a surface too low): nothing to test with the
+    // bumper.
+    if (contact && !part.marked && std::isfinite(fields_[s].ground.elevation) &&
+        Bottom(fields_[s], part) > static_cast<float>(config_.SkyMin())) {
+        type = Obstacle::kHarmlessOverhang;
+    }
+    if (contact && type != Obstacle::kHarmlessOverhang) {
         v = Vegetation(fields_[s], slot, s, &p);
         type = v >= 0.5F ? Obstacle::kVegetation : Obstacle::kTactile;
     }

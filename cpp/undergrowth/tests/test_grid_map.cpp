@@ -471,6 +471,33 @@ TEST(GridMapGrouping, GroundFloatingOverTheGroundAroundItIsACanopyNotGround) {
     EXPECT_NEAR(m.At(idx).ground.elevation, 2.3F, 1e-5);  // the bank keeps its ground
 }
 
+TEST(GridMapGrouping, ContactStructureAboveTheRobotIsOverhead) {
+    // A scan from afar whose surface lay wrong put a canopy's return 2 m over a surface 3.6 m
+    // above the real ground: TACTILE, and VEGETATION beside it. A real rock, 0.5 m. Then the
+    // real ground at 0 is seen.
+    GridMap m{Config()};
+    m.Recentre(0.5, 0.5);
+    FrameBuilder far;
+    far.Object(3.1, 2.1, 2.0, Obstacle::kTactile, 0, 3.6);     // world z 5.6
+    far.Object(4.1, 2.1, 1.9, Obstacle::kVegetation, 1, 3.6);  // world z 5.5
+    far.Object(6.1, 2.1, 0.5, Obstacle::kTactile, 3, 0.0);     // the rock
+    m.Insert(far.Frame());
+    // Before the ground is known the parts are read over their scan's surface.
+    EXPECT_EQ(SummaryAt(m, 3.1, 2.1).type, Obstacle::kTactile);
+    EXPECT_GE(SummaryAt(m, 3.1, 2.1).rating, 0.5F);
+    FrameBuilder near;
+    for (double x : {3.1, 4.1, 6.1}) near.Ground(x, 2.1, 0.0);
+    m.Insert(near.Frame());
+    EXPECT_EQ(SummaryAt(m, 3.1, 2.1).type, Obstacle::kHarmlessOverhang);
+    EXPECT_FLOAT_EQ(SummaryAt(m, 3.1, 2.1).rating, 0.0F);
+    EXPECT_EQ(SummaryAt(m, 4.1, 2.1).type, Obstacle::kHarmlessOverhang);
+    EXPECT_EQ(SummaryAt(m, 6.1, 2.1).type, Obstacle::kTactile);  // the rock stays to be tested
+    EXPECT_GE(SummaryAt(m, 6.1, 2.1).rating, 0.5F);
+    // What the bumper found stays critical, however high its parts read.
+    m.MarkCritical(3.1, 2.1, 0.05);
+    EXPECT_TRUE(IsCritical(SummaryAt(m, 3.1, 2.1).type));
+}
+
 TEST(GridMapGrouping, WhatTheBumperFoundStaysCriticalWhateverTheScansSay) {
     GridMap m{Config()};
     m.Recentre(0.5, 0.5);
