@@ -255,12 +255,16 @@ void GridMap::RefuteNegative(Index idx, std::size_t s, const Cell& cell) {
 // the same slot and the same type, inside the same element.
 void GridMap::GroupWithNeighbours(Index idx, int slot) {
     const ObjectPart& me = At(idx).parts[slot];
-    const std::int64_t element = ElementOf(idx);
+    // The map's elements start at multiples of e_ fields (it is placed and scrolled by whole
+    // elements), so two fields share an element when their rows and columns do, divided by e_:
+    // what ElementOf tells, without its floating point.
+    const int er = idx.row / e_;
+    const int ec = idx.col / e_;
     for (int dr = -1; dr <= 1; ++dr) {
         for (int dc = -1; dc <= 1; ++dc) {
             const Index nb{idx.row + dr, idx.col + dc};
             if ((dr == 0 && dc == 0) || nb.row < 0 || nb.col < 0 || nb.row >= n_ || nb.col >= n_ ||
-                ElementOf(nb) != element) {
+                nb.row / e_ != er || nb.col / e_ != ec) {
                 continue;
             }
             const ObjectPart& other = At(nb).parts[slot];
