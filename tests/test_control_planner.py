@@ -154,6 +154,34 @@ def test_the_route_keeps_its_side_of_an_obstacle_when_both_sides_cost_about_the_
         assert side(router) == expect  # kept (hysteresis), or flipped without it
 
 
+
+def test_trail_progress_moves_on_after_a_detour_wide_of_the_trail():
+    """A robot that left the trail for a wide detour and rejoins it near its end: progress
+    must reach the end, not stay at the corner where the detour began (the nearest point
+    then lies beyond the 6 m search stretch of every segment)."""
+    from undergrowth.control.loop import PathSensor
+
+    trail = PathSensor(np.array([(0.0, 0.0), (24.0, 0.0), (32.0, 3.0), (40.0, 0.0)]), 3.0)
+    for x in np.arange(0.0, 24.1, 0.5):
+        trail.project(np.array([x, 0.0]))
+    assert trail.s == pytest.approx(24.0)
+    trail.project(np.array([28.0, 12.0]))  # far off the trail
+    for _ in range(10):  # back at the trail, 2 m before its end
+        trail.project(np.array([38.0, 0.75]))
+    assert trail.s == pytest.approx(trail.length - math.hypot(2.0, 0.75), abs=0.05)
+
+
+def test_trail_progress_does_not_jump_to_a_later_pass_near_the_robot():
+    """A trail that comes back past its start (a loop): progress stays on the first pass."""
+    from undergrowth.control.loop import PathSensor
+
+    trail = PathSensor(np.array([(0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.5, 10.0),
+                                 (0.5, 0.5)]), 3.0)  # fmt: skip
+    for x in np.arange(0.0, 3.1, 0.25):
+        trail.project(np.array([x, 0.3]))
+    assert trail.s == pytest.approx(3.0)
+    assert list(np.diff([trail.project(np.array([x, 0.3])) for x in (3.5, 4.0)])) == [0.5]
+
 # The sweeps the planner used before the C++ wavefront: the reference it must equal exactly.
 _STEPS = [(dr, dc, math.sqrt(2.0) if dr and dc else 1.0)
           for dr in (-1, 0, 1) for dc in (-1, 0, 1) if dr or dc]  # fmt: skip

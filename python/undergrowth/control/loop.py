@@ -120,14 +120,21 @@ class PathSensor:
         return self.w[k] + f * self.seg[k]
 
     def project(self, xy: np.ndarray) -> float:
-        """Arc length of the polyline point nearest xy, searched ahead of the last one."""
-        a = self.w[:-1]
-        t = np.clip(np.einsum("ij,ij->i", xy - a, self.seg) / np.maximum(self.len**2, 1e-12), 0, 1)
+        """Arc length of the point nearest xy on the stretch of the polyline from 1 m behind
+        the last progress to 6 m ahead of it (a trail that passes near itself does not jump).
+        Each segment's foot is clamped to that stretch, not dropped when it falls outside:
+        after a detour wide of the trail the nearest point lies beyond the stretch, and the
+        progress must still move on (its far end), else it stays behind for good."""
+        a, n = self.w[:-1], np.maximum(self.len, 1e-9)
+        lo = np.clip((self.s - 1.0 - self.cum[:-1]) / n, 0.0, 1.0)
+        hi = np.clip((self.s + 6.0 - self.cum[:-1]) / n, 0.0, 1.0)
+        t = np.einsum("ij,ij->i", xy - a, self.seg) / n**2
+        t = np.minimum(np.maximum(t, lo), hi)
         d = np.hypot(*(a + t[:, None] * self.seg - xy).T)
-        s = self.cum[:-1] + t * self.len
-        d = np.where((s >= self.s - 1.0) & (s <= self.s + 6.0), d, np.inf)
+        d = np.where(hi > lo, d, np.inf)  # segments wholly outside the stretch
         k = int(np.argmin(d))
-        self.s = max(self.s, float(s[k])) if np.isfinite(d[k]) else self.s
+        if np.isfinite(d[k]):
+            self.s = max(self.s, float(self.cum[k] + t[k] * self.len[k]))
         return self.s
 
     def read(self, x: float, y: float, yaw: float) -> tuple[float, float, float]:
