@@ -154,7 +154,6 @@ def test_the_route_keeps_its_side_of_an_obstacle_when_both_sides_cost_about_the_
         assert side(router) == expect  # kept (hysteresis), or flipped without it
 
 
-
 def test_trail_progress_moves_on_after_a_detour_wide_of_the_trail():
     """A robot that left the trail for a wide detour and rejoins it near its end: progress
     must reach the end, not stay at the corner where the detour began (the nearest point
@@ -181,6 +180,7 @@ def test_trail_progress_does_not_jump_to_a_later_pass_near_the_robot():
         trail.project(np.array([x, 0.3]))
     assert trail.s == pytest.approx(3.0)
     assert list(np.diff([trail.project(np.array([x, 0.3])) for x in (3.5, 4.0)])) == [0.5]
+
 
 # The sweeps the planner used before the C++ wavefront: the reference it must equal exactly.
 _STEPS = [(dr, dc, math.sqrt(2.0) if dr and dc else 1.0)
