@@ -214,6 +214,10 @@ struct TerrainParams {
     double roughness_overlap = 0.5;  ///< overlap of consecutive one-vehicle-length windows.
     double ledge_length = 2.4;       ///< [m] elevated stretches longer than this are ledges.
     double step_face_deg = 60.0;     ///< [deg] a step's face is at least this steep.
+    /// [deg] a gap in the ground returns seen under a shallower beam than this is a hole only
+    /// with its far side seen; 0: at any angle, the paper's rule. 12 degrees is 6.6 m for
+    /// RAVON's LMS291 at 1.4 m, 8 m for an HDL-64 at 1.73 m.
+    double hole_depression_deg = 12.0;
 
     template <class Self, class F>
     static void Fields(Self& p, F&& f) {
@@ -231,6 +235,14 @@ struct TerrainParams {
                   "the face of a step rises at least this steeply from its lowest to its highest "
                   "return; the front of dense grass slants more gently",
                   0.0, 90.0, true));
+        f(p.hole_depression_deg,
+          Between("hole_depression_deg", "deg",
+                  "a gap in the ground returns whose edge the beam meets shallower than this "
+                  "below the sensor is a hole only if its far side is seen too, back at the "
+                  "approach's level (0: at any angle); at grazing angles the beams do not get "
+                  "through grass, the surface rides on its tops, and the drop from a meadow's "
+                  "tops to the bare ground beyond looks like a ditch's rim",
+                  0.0, 90.0));
     }
 };
 

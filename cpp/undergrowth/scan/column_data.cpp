@@ -33,6 +33,7 @@ AnalysisParams AnalysisParams::From(const Config& c) {
     a.window_stride = static_cast<float>(c.vehicle.length * (1.0 - c.terrain.roughness_overlap));
     a.ledge_length = static_cast<float>(c.terrain.ledge_length);
     a.tan_step_face = static_cast<float>(std::tan(c.terrain.step_face_deg * kDegToRad));
+    a.tan_hole_depression = static_cast<float>(std::tan(c.terrain.hole_depression_deg * kDegToRad));
     a.beam_spacing = static_cast<float>(c.vegetation.BeamSpacing());
     a.shadow_tolerance = static_cast<float>(c.vegetation.shadow_tolerance);
     a.flexible_share = static_cast<float>(c.vegetation.flexible_share);

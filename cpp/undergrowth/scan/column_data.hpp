@@ -25,17 +25,19 @@ struct AnalysisParams {
     RepresentativeSearch search;
     float tan_climb = 1.0F;
     float tan_descent = 1.0F;
-    float max_step = 0.3F;          ///< [m]
-    float floating_margin = 1.0F;   ///< [m] see DropFloatingRepresentatives
-    float negative_length = 0.4F;   ///< [m] half the wheel diameter (paper Sec. V-C: d_neg)
-    float clearance = 0.3F;         ///< [m]
-    float bumper_top = 0.6F;        ///< [m]
-    float vehicle_height = 2.0F;    ///< [m]
-    float max_range = 20.0F;        ///< [m]
-    float window_length = 2.4F;     ///< [m] roughness window: one vehicle length
-    float window_stride = 1.2F;     ///< [m]
-    float ledge_length = 2.4F;      ///< [m]
-    float tan_step_face = 1.73F;    ///< steepness of a step's face
+    float max_step = 0.3F;         ///< [m]
+    float floating_margin = 1.0F;  ///< [m] see DropFloatingRepresentatives
+    float negative_length = 0.4F;  ///< [m] half the wheel diameter (paper Sec. V-C: d_neg)
+    float clearance = 0.3F;        ///< [m]
+    float bumper_top = 0.6F;       ///< [m]
+    float vehicle_height = 2.0F;   ///< [m]
+    float max_range = 20.0F;       ///< [m]
+    float window_length = 2.4F;    ///< [m] roughness window: one vehicle length
+    float window_stride = 1.2F;    ///< [m]
+    float ledge_length = 2.4F;     ///< [m]
+    float tan_step_face = 1.73F;   ///< steepness of a step's face
+    float tan_hole_depression =
+        0.0F;                       ///< a hole's edge lies at least this steeply below the sensor
     float beam_spacing = 0.0F;      ///< [rad] 0: estimate per column
     float shadow_tolerance = 1.0F;  ///< [beam gaps]
     float flexible_share = 0.5F;

@@ -213,8 +213,26 @@ void FlagHoles(ColumnData* col, const AnalysisParams& a) {
                 // the ditch, it still does.)
                 const float seen = LowestBefore(*col, e, reach_back);
                 const float below = level(far.s) - margin;
+                // Seen at a grazing angle, a drop alone proves no hole: the beams do not get
+                // through grass there, the surface rides on its tops, and the bare ground
+                // beyond a meadow lies as far below them as a ditch's floor below its rim.
+                // (On three of the simulator's random courses, 90 % of the NEGATIVE returns
+                // seen under 12 degrees lay on no hole.) There the far side must be seen as
+                // well: a return within a vehicle length beyond the far one, back up at the
+                // approach's level (a ditch's far wall or rim). Close by, where the beams look
+                // into the hole steeply, the drop is enough (a drop-off has no far side).
+                auto far_side = [&] {
+                    for (std::size_t m = b + 1; m < n && pts[m].s <= far.s + a.window_length; ++m) {
+                        if (cls[m] != PointClass::kSky && pts[m].z >= level(pts[m].s) - margin) {
+                            return true;
+                        }
+                    }
+                    return false;
+                };
+                const bool steep = col->sensor_z - edge.z >= a.tan_hole_depression * edge.s;
                 if ((!above_between || far.z < below - a.max_step) && far.z < below &&
-                    far.z < seen - a.bands.ground_band && !ShallowFloor(*col, b, level, a)) {
+                    far.z < seen - a.bands.ground_band && !ShallowFloor(*col, b, level, a) &&
+                    (steep || far_side())) {
                     col->flags[e] |= kFlagNegative;
                     // The floor, where seen: returns deeper under the approach level than the
                     // wheels step down, up to a vehicle length on (a ditch in grass, whose

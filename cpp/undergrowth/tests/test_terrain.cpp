@@ -48,23 +48,84 @@ TEST(Terrain, RoughnessWindowsSpanOneVehicleLengthAndOverlap) {
     }
 }
 
+// A ditch 1.5 m wide and 0.8 m deep, 5 m and 8 m ahead: NEGATIVE for a line and a
+// multi-beam scanner. At 8 m the beam over its rim falls at 10 degrees, under
+// terrain.hole_depression_deg (12): there the far wall, seen back up at the approach's level,
+// makes the gap a hole.
 TEST(Terrain, WideDitchIsNegativeForLineAndMultiBeamScanners) {
-    Scene2D scene;  // 1.5 m wide, 0.8 m deep, at 8 m
-    scene.Terrain({{-3.0, 0.0}, {8.0, 0.0}, {8.0, -0.8}, {9.5, -0.8}, {9.5, 0.0}, {60.0, 0.0}});
-    for (const auto& beams : {Lms291Beams(), Hdl64Beams()}) {
-        const Seen seen = Look(scene, beams);
-        int wall = 0;
-        for (std::size_t i = 0; i < seen.beams.size(); ++i) {
-            const Beam& b = seen.beams[i];
-            if (b.s > 9.45 && b.s < 9.55 && b.z < -0.05) {
-                EXPECT_EQ(seen.result.obstacle[i], static_cast<std::uint8_t>(Obstacle::kNegative));
-                EXPECT_EQ(seen.result.critical[i], 1);
-                ++wall;
+    for (const double at : {5.0, 8.0}) {
+        Scene2D scene;
+        scene.Terrain(
+            {{-3.0, 0.0}, {at, 0.0}, {at, -0.8}, {at + 1.5, -0.8}, {at + 1.5, 0.0}, {60.0, 0.0}});
+        for (const auto& beams : {Lms291Beams(), Hdl64Beams()}) {
+            const Seen seen = Look(scene, beams);
+            int wall = 0;
+            for (std::size_t i = 0; i < seen.beams.size(); ++i) {
+                const Beam& b = seen.beams[i];
+                if (b.s > at + 1.45 && b.s < at + 1.55 && b.z < -0.05) {
+                    EXPECT_EQ(seen.result.obstacle[i],
+                              static_cast<std::uint8_t>(Obstacle::kNegative))
+                        << at;
+                    EXPECT_EQ(seen.result.critical[i], 1);
+                    ++wall;
+                }
+                if (b.s < at - 1.0 || b.s > at + 2.5) EXPECT_EQ(seen.result.critical[i], 0) << at;
             }
-            if (b.s < 7.0 || b.s > 10.5) EXPECT_EQ(seen.result.critical[i], 0) << b.s;
+            EXPECT_GE(wall, 1);
         }
-        EXPECT_GE(wall, 1);
     }
+}
+
+// A drop-off 0.8 m down, with no far side: a hole where the beam over its edge falls steeply
+// (5 m ahead, 16 degrees); 9 m ahead, at 9 degrees, the drop alone is no proof (it is what a
+// meadow's edge shows, below), and only the paper's rule at any angle calls it one.
+TEST(Terrain, ADropOffIsAHoleWhereItsEdgeIsSeenSteeply) {
+    Config any_angle;
+    any_angle.terrain.hole_depression_deg = 0.0;
+    for (const double at : {5.0, 9.0}) {
+        Scene2D scene;
+        scene.Terrain({{-3.0, 0.0}, {at, 0.0}, {at, -0.8}, {60.0, -0.8}});
+        for (const bool paper : {false, true}) {
+            const Seen seen = Look(scene, Lms291Beams(), 1, paper ? any_angle : Config());
+            int edge = 0;
+            for (std::size_t i = 0; i < seen.beams.size(); ++i) {
+                const Beam& b = seen.beams[i];
+                if (b.s > at - 0.6 && b.s <= at && b.z > -0.05) {
+                    edge +=
+                        seen.result.obstacle[i] == static_cast<std::uint8_t>(Obstacle::kNegative);
+                }
+            }
+            EXPECT_EQ(edge > 0, at < 6.0 || paper) << at << " " << paper;
+        }
+    }
+}
+
+// A dense meadow of 0.5 m grass ending 11 m ahead: seen from afar, the surface rides on the grass
+// tops, and the beam over the meadow's edge falls 0.5 m to the bare ground beyond, as over a
+// ditch's rim. At that grazing angle (6 degrees), with no far side seen back up at the
+// tops' level, it is no hole; the paper's rule at any angle took it for one.
+TEST(Terrain, TheFarEdgeOfAMeadowIsNoHole) {
+    Config any_angle;
+    any_angle.terrain.hole_depression_deg = 0.0;
+    int paper_negative = 0;
+    for (std::uint32_t seed = 1; seed <= 5; ++seed) {
+        Scene2D scene = FlatScene();
+        scene.Volume(0.6, 11.0, 0.0, 0.5, 4.0, 2);
+        for (const bool paper : {false, true}) {
+            const Seen seen = Look(scene, Lms291Beams(), seed, paper ? any_angle : Config());
+            int negative = 0;
+            for (std::size_t i = 0; i < seen.beams.size(); ++i) {
+                negative +=
+                    seen.result.obstacle[i] == static_cast<std::uint8_t>(Obstacle::kNegative);
+            }
+            if (paper) {
+                paper_negative += negative;
+            } else {
+                EXPECT_EQ(negative, 0) << seed;
+            }
+        }
+    }
+    EXPECT_GT(paper_negative, 0);  // the scene shows what the rule is for
 }
 
 // A ditch in grass, 1.3 m wide and 0.85 m deep, right ahead: the grass at its rim stands
