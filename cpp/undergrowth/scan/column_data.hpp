@@ -36,8 +36,8 @@ struct AnalysisParams {
     float window_stride = 1.2F;    ///< [m]
     float ledge_length = 2.4F;     ///< [m]
     float tan_step_face = 1.73F;   ///< steepness of a step's face
-    float tan_hole_depression =
-        0.0F;                       ///< a hole's edge lies at least this steeply below the sensor
+    /// tan of terrain.hole_depression_deg: a gap's edge seen shallower needs its far side
+    float tan_hole_depression = 0.0F;
     float beam_spacing = 0.0F;      ///< [rad] 0: estimate per column
     float shadow_tolerance = 1.0F;  ///< [beam gaps]
     float flexible_share = 0.5F;
