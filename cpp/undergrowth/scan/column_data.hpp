@@ -36,8 +36,8 @@ struct AnalysisParams {
     float window_stride = 1.2F;    ///< [m]
     float ledge_length = 2.4F;     ///< [m]
     float tan_step_face = 1.73F;   ///< steepness of a step's face
-    /// tan of terrain.hole_depression_deg: a gap's edge seen shallower needs its far side
-    float tan_hole_depression = 0.0F;
+    /// tan of terrain.hole_depression_deg (12): a gap's edge seen shallower needs its far side
+    float tan_hole_depression = 0.2126F;
     float beam_spacing = 0.0F;      ///< [rad] 0: estimate per column
     float shadow_tolerance = 1.0F;  ///< [beam gaps]
     float flexible_share = 0.5F;
