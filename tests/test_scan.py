@@ -77,6 +77,32 @@ def test_ramp_is_followed(analyzer):
     assert np.all(res.label[on_ramp] == P.GROUND)
 
 
+def test_the_ground_reference_lies_on_the_footprint_plane():
+    # RAVON standing on a 25 degree slope (its origin on the ground at x = 0), the LMS291 on
+    # its mount turned into the gravity-aligned frame: on the level the slope just ahead of
+    # the bumper stands above the surface; on the vehicle's plane it is ground (as the C++
+    # test ScanAnalyzer.GroundReferenceLiesOnThePlaneTheVehicleStandsOn).
+    a = np.radians(25.0)
+    foot, height = 0.5 * np.cos(a) - 1.4 * np.sin(a), 0.5 * np.sin(a) + 1.4 * np.cos(a)
+    e = np.radians(np.arange(-90.0, -5.0, 0.5))
+    # the beam from (foot, height) at elevation e meets z = tan(a) x where
+    t = (np.tan(a) * foot - height) / (np.sin(e) - np.tan(a) * np.cos(e))
+    pts = np.column_stack([foot + t * np.cos(e), np.zeros_like(t), height + t * np.sin(e)])
+    pts = pts[(t > 0) & (t < 30.0)]
+    sensor = np.array([foot, 0.0, height])
+    ahead = (pts[:, 0] > 0.41) & (pts[:, 0] < 5.0)
+    an = ug.ScanAnalyzer()
+    level = an.analyze_scan(pts, sensor)
+    assert np.count_nonzero(level.obstacle[ahead] != ug.Obstacle.NONE) > 5
+    an.set_footprint_plane(np.tan(a), 0.0)
+    res = an.analyze_scan(pts, sensor)
+    assert res.ground[0, 1] == pytest.approx(0.4 * np.tan(a), abs=1e-4)
+    assert ahead.sum() > 30
+    assert np.all(res.label[ahead] == P.GROUND)
+    with pytest.raises(ValueError, match="footprint plane"):
+        an.set_footprint_plane(np.nan, 0.0)
+
+
 def test_wall_is_not_ground(analyzer):
     scan = synthetic_scan("wall")
     res = analyzer.analyze_scan(scan.points, scan.sensor)

@@ -507,6 +507,8 @@ NB_MODULE(_core, m) {
     nb::class_<ug::scan::ScanAnalyzer>(m, "CoreScanAnalyzer")
         .def(nb::init<const ug::Config&>(), "config"_a)
         .def_prop_ro("azimuth_bins", &ug::scan::ScanAnalyzer::AzimuthBins)
+        .def("set_footprint_plane", &ug::scan::ScanAnalyzer::SetFootprintPlane, "slope_x"_a,
+             "slope_y"_a)
         .def("analyze_scan", &AnalyzeScan<float>, "points"_a, "sensor"_a)
         .def("analyze_scan", &AnalyzeScan<double>, "points"_a, "sensor"_a)
         .def("analyze_cloud", &AnalyzeCloud<float>, "points"_a, "sensor"_a, "column"_a = nb::none())

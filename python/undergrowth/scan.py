@@ -101,6 +101,14 @@ class ScanAnalyzer:
         """Number of azimuth bins used for clouds without column ids."""
         return int(self._core.azimuth_bins)
 
+    def set_footprint_plane(self, slope_x: float, slope_y: float) -> None:
+        """The ground the footprint stands on, in the points' frame: z = slope_x * x + slope_y
+        * y through the origin; the ground reference gr_0 beneath the bumper lies on it. Default
+        level (0, 0). For a vehicle pitched nose-up by p [rad] on a slope: (tan p, 0);
+        ``Pipeline`` sets it from the pose for every frame. ValueError if not finite."""
+        with self._lock:
+            self._core.set_footprint_plane(float(slope_x), float(slope_y))
+
     def analyze_scan(self, points: Any, sensor: Any) -> ScanResult:
         """One vertical scan. points: (N, 3); sensor: (3,) scanner origin, same frame."""
         pts = as_points(points)

@@ -67,7 +67,8 @@ void Pipeline::Process(const PointsView& points, const double* world_T_vehicle,
     // 1. Sensor frame -> gravity-aligned vehicle frame: the mount, then the vehicle's tilt;
     // in the same pass the world points for the map (position + heading * aligned points),
     // into a buffer that becomes world_ only once the analysis has taken the frame.
-    const Pose aligned_T_sensor = pose.Tilt() * mount;
+    const Pose tilt = pose.Tilt();
+    const Pose aligned_T_sensor = tilt * mount;
     const Vec3 sensor{aligned_T_sensor.t[0], aligned_T_sensor.t[1], aligned_T_sensor.t[2]};
     const Pose heading = Pose::FromXyzRpy(pose.t[0], pose.t[1], pose.t[2], 0, 0, pose.Yaw());
     const Vec3 sensor_world = heading.Apply(sensor);
@@ -92,7 +93,16 @@ void Pipeline::Process(const PointsView& points, const double* world_T_vehicle,
         world_next_[3 * i + 2] = static_cast<float>(w.z);
     }
     const auto t1 = Clock::now();
-    // 2. The scan analysis (Sec. V), column by column.
+    // 2. The scan analysis (Sec. V), column by column, from the ground the footprint stands
+    //    on: the vehicle's x-y plane, tilted into the aligned frame (normal: its z axis).
+    //    (A vehicle tilted by more than 84 degrees, on its side or upside down, has no ground
+    //    under it to speak of: level.)
+    const double nz = tilt.r[8];
+    if (nz > 0.1) {
+        analyzer_.SetFootprintPlane(-tilt.r[2] / nz, -tilt.r[5] / nz);
+    } else {
+        analyzer_.SetFootprintPlane(0.0, 0.0);
+    }
     analyzer_.AnalyzeCloud(PointsView::Of(aligned_.data(), n), sensor, columns, out);
     const auto t2 = Clock::now();
     // 3. The short-term memory (Sec. VI).

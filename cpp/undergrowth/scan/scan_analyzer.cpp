@@ -83,6 +83,14 @@ ScanResult ScanAnalyzer::AnalyzeCloud(const PointsView& points, const Vec3& sens
     return out;
 }
 
+void ScanAnalyzer::SetFootprintPlane(double slope_x, double slope_y) {
+    if (!std::isfinite(slope_x) || !std::isfinite(slope_y)) {
+        throw std::invalid_argument("footprint plane: slopes must be finite");
+    }
+    plane_x_ = slope_x;
+    plane_y_ = slope_y;
+}
+
 void ScanAnalyzer::AnalyzeScan(const PointsView& points, const Vec3& sensor, ScanResult* out) {
     RequireFinite(sensor, "sensor");
     Gather(points, sensor, nullptr, /*single_column=*/true, out);
@@ -279,8 +287,12 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
     col.beam_spacing = params_.beam_spacing > 0.0F ? params_.beam_spacing
                                                    : EstimateBeamSpacing(&col, kDefaultBeamSpacing,
                                                                          arrival_elevation_.data());
-    // 3. Ground representatives (Eq. 1-2) from gr_0 beneath the front of the footprint.
-    const PlanePoint gr0{static_cast<float>(frame.gr0_s), 0.0F};
+    // 3. Ground representatives (Eq. 1-2) from gr_0 beneath the front of the footprint, on the
+    //    plane the footprint stands on.
+    const double gr0_x = frame.foot_x + frame.gr0_s * frame.dir_x;
+    const double gr0_y = frame.foot_y + frame.gr0_s * frame.dir_y;
+    const PlanePoint gr0{static_cast<float>(frame.gr0_s),
+                         static_cast<float>(plane_x_ * gr0_x + plane_y_ * gr0_y)};
     reps_.clear();
     RepresentativeSearch search = params_.search;
     search.gap_above = sensor.z;  // the gap rule judges points hit by rising beams

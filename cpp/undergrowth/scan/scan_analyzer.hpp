@@ -49,6 +49,16 @@ public:
     ScanResult AnalyzeCloud(const PointsView& points, const Vec3& sensor,
                             const ColumnsView* columns = nullptr);
 
+    /// The plane the footprint stands on, in the frame the points come in: z = slope_x * x +
+    /// slope_y * y through the origin (the vehicle's ground point). The ground reference gr_0
+    /// beneath the front of the footprint lies on it. Default level (0, 0): the points come in
+    /// the vehicle frame, or the vehicle stands level. The Pipeline sets it from the vehicle's
+    /// roll and pitch for every frame: on a slope, the ground under the bumper of a vehicle
+    /// pitched up 10 degrees lies 0.07 m above its origin (RAVON), which the rise to the first
+    /// ground return would otherwise add to a step's height. Throws std::invalid_argument if
+    /// either slope is not finite.
+    void SetFootprintPlane(double slope_x, double slope_y);
+
     /// Number of azimuth bins of an unorganised cloud.
     std::int32_t AzimuthBins() const { return azimuth_bins_; }
 
@@ -89,6 +99,8 @@ private:
     ColumnData col_;
     std::int32_t next_cluster_ = 0;
     bool ring_frame_ = false;  // ColumnData::ring_frame
+    double plane_x_ = 0.0;     // SetFootprintPlane
+    double plane_y_ = 0.0;
 };
 
 }  // namespace undergrowth::scan

@@ -87,6 +87,46 @@ TEST(Pipeline, RollAndPitchAreRemovedBeforeTheAnalysis) {
     EXPECT_GT(ground, static_cast<int>(beams.size()) - 8);
 }
 
+TEST(Pipeline, TheGroundReferenceLiesOnTheSlopeTheVehicleStandsOn) {
+    // RAVON (default mount, 0.5 m ahead and 1.4 m up) pitched 25 degrees nose-up on a slope
+    // as steep, heading 0.5 rad: gr_0 beneath the bumper lies on the slope, 0.4 tan 25 above
+    // the origin, and the slope ahead is ground (on the level it would not be:
+    // ScanAnalyzer.GroundReferenceLiesOnThePlaneTheVehicleStandsOn).
+    const double pitch = 25.0 * 3.14159265358979 / 180.0;
+    const Config c;
+    const Pose tilt = Pose::FromXyzRpy(0, 0, 0, 0, -pitch, 0);
+    const Pose aligned_T_sensor = tilt * Pose::FromXyzRpy(c.mount.x, 0, c.mount.z, 0, 0, 0);
+    const double foot = aligned_T_sensor.t[0];
+    const double height = aligned_T_sensor.t[2];
+    EXPECT_NEAR(height, 0.5 * std::sin(pitch) + 1.4 * std::cos(pitch), 1e-9);
+    Scene2D scene;  // s from the sensor foot, in the gravity-aligned frame
+    scene.Terrain({{-3.0 - foot, -3.0 * std::tan(pitch)}, {40.0, (40.0 + foot) * std::tan(pitch)}});
+    const auto beams = scene.Cast(height, -90.0, 90.0, 0.5);
+    const Pose sensor_T_aligned = aligned_T_sensor.Inverse();
+    std::vector<double> xyz;
+    for (const Beam& b : beams) {
+        const Vec3 q = sensor_T_aligned.Apply({b.s + foot, 0.0, b.z});
+        xyz.insert(xyz.end(), {q.x, q.y, q.z});
+    }
+    Pipeline p{c};
+    const std::array<double, 16> pose = Pose::FromXyzRpy(0, 0, 0, 0, -pitch, 0.5).Matrix();
+    std::vector<std::int32_t> zero(beams.size(), 0);
+    ColumnsView cols{zero.data(), zero.size(), 1};
+    scan::ScanResult out;
+    p.Process(PointsView::Of(xyz.data(), beams.size()), pose.data(), &cols, nullptr, 0.0, &out,
+              nullptr);
+    ASSERT_FALSE(out.ground.empty());
+    EXPECT_NEAR(out.ground[0].z, 0.4 * std::tan(pitch), 1e-3);
+    int ground = 0;
+    for (std::size_t i = 0; i < beams.size(); ++i) {
+        const double x = beams[i].s + foot;
+        if (x <= 0.41 || x >= 5.0) continue;
+        EXPECT_EQ(out.label[i], static_cast<std::uint8_t>(PointClass::kGround)) << "x = " << x;
+        ++ground;
+    }
+    EXPECT_GT(ground, 30);
+}
+
 TEST(Pipeline, ATrunkPassedByStaysInTheMapAndInTheSideSensor) {
     // The LMS291 looks ahead along +x; a trunk stands 6 m ahead, 2 m to the left.
     Config c;

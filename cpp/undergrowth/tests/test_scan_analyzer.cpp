@@ -79,6 +79,50 @@ TEST(ScanAnalyzer, TwentyDegreeRampIsFollowed) {
     EXPECT_GT(on_ramp, 20);
 }
 
+TEST(ScanAnalyzer, GroundReferenceLiesOnThePlaneTheVehicleStandsOn) {
+    // RAVON standing on a 25 degree slope, which it climbs (the limit is 45), its origin (the
+    // ground between the front wheels) at x = 0. Its mount (0.5 m ahead, 1.4 m up) lies at
+    // x = 0.5 cos 25 - 1.4 sin 25, z = 0.5 sin 25 + 1.4 cos 25 in the gravity-aligned frame.
+    // On the level, the ground beneath the bumper (x = 0.4) would lie at the origin's height,
+    // 0.19 m below the slope: the first ground return the climb limit lets the surface reach
+    // lies 0.35 m higher, and the slope between stands above the surface as an obstacle at
+    // the bumper. On the vehicle's plane gr_0 lies on the slope, and all of it is ground.
+    const double deg = 3.14159265358979 / 180.0;
+    const double slope = std::tan(25.0 * deg);
+    const double foot = 0.5 * std::cos(25.0 * deg) - 1.4 * std::sin(25.0 * deg);
+    const double height = 0.5 * std::sin(25.0 * deg) + 1.4 * std::cos(25.0 * deg);
+    Scene2D scene;  // s from the sensor foot
+    scene.Terrain({{-3.0 - foot, -3.0 * slope}, {40.0, (40.0 + foot) * slope}});
+    const auto beams = scene.Cast(height, -90.0, 90.0, 0.5, 40.0, 1);
+    const auto xyz = testing::ToXyz(beams, foot);
+    const Vec3 sensor{foot, 0.0, height};
+    const auto ahead = [&](std::size_t i) {  // from the bumper 5 m on
+        return xyz[3 * i] > 0.41 && xyz[3 * i] < 5.0;
+    };
+    ScanAnalyzer a{Config()};
+    const ScanResult level = a.AnalyzeScan(PointsView::Of(xyz.data(), beams.size()), sensor);
+    int raised = 0;
+    for (std::size_t i = 0; i < beams.size(); ++i) {
+        raised += ahead(i) && level.obstacle[i] != static_cast<std::uint8_t>(Obstacle::kNone);
+    }
+    EXPECT_GT(raised, 5) << "the scene no longer tests the ground reference";
+    a.SetFootprintPlane(slope, 0.0);
+    const ScanResult r = a.AnalyzeScan(PointsView::Of(xyz.data(), beams.size()), sensor);
+    ASSERT_FALSE(r.ground.empty());
+    EXPECT_NEAR(r.ground[0].z, 0.4 * slope, 1e-4);  // gr_0, at the bumper
+    int ground = 0;
+    for (std::size_t i = 0; i < beams.size(); ++i) {
+        if (!ahead(i)) continue;
+        EXPECT_EQ(Label(r, i), PointClass::kGround) << "x = " << xyz[3 * i];
+        EXPECT_EQ(r.obstacle[i], static_cast<std::uint8_t>(Obstacle::kNone));
+        ++ground;
+    }
+    EXPECT_GT(ground, 30);
+    // The plane is the caller's to give, and must be finite.
+    EXPECT_THROW(a.SetFootprintPlane(NAN, 0.0), std::invalid_argument);
+    EXPECT_THROW(a.SetFootprintPlane(0.0, INFINITY), std::invalid_argument);
+}
+
 TEST(ScanAnalyzer, SeventyDegreeWallIsNotGround) {
     Scene2D scene;
     const double t = std::tan(70.0 * 3.14159265358979 / 180.0);
