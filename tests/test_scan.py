@@ -101,6 +101,8 @@ def test_the_ground_reference_lies_on_the_footprint_plane():
     assert np.all(res.label[ahead] == P.GROUND)
     with pytest.raises(ValueError, match="footprint plane"):
         an.set_footprint_plane(np.nan, 0.0)
+    again = an.analyze_scan(pts, sensor)  # the plane stays as it was
+    np.testing.assert_array_equal(again.ground, res.ground)
 
 
 def test_wall_is_not_ground(analyzer):
