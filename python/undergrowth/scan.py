@@ -103,7 +103,8 @@ class ScanAnalyzer:
 
     def set_footprint_plane(self, slope_x: float, slope_y: float) -> None:
         """The ground the footprint stands on, in the points' frame: z = slope_x * x + slope_y
-        * y through the origin; the ground reference gr_0 beneath the bumper lies on it. Default
+        * y through the origin; the ground reference gr_0 beneath the bumper lies on it, within
+        ``scan.ground_band`` of the origin's height (a wheel on a rock tilts it too). Default
         level (0, 0). For a vehicle pitched nose-up by p [rad] on a slope: (tan p, 0);
         ``Pipeline`` sets it from the pose for every frame. ValueError if not finite."""
         with self._lock:

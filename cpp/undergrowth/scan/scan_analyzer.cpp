@@ -291,8 +291,12 @@ void ScanAnalyzer::AnalyzeColumn(const Gathered* begin, const Gathered* end, con
     //    plane the footprint stands on.
     const double gr0_x = frame.foot_x + frame.gr0_s * frame.dir_x;
     const double gr0_y = frame.foot_y + frame.gr0_s * frame.dir_y;
-    const PlanePoint gr0{static_cast<float>(frame.gr0_s),
-                         static_cast<float>(plane_x_ * gr0_x + plane_y_ * gr0_y)};
+    //    The plane comes from the wheels' contacts, and a wheel on a rock or over a step's
+    //    edge tilts it as much as a slope does: trusted within the ground band.
+    const float band = params_.bands.ground_band;
+    const PlanePoint gr0{
+        static_cast<float>(frame.gr0_s),
+        std::clamp(static_cast<float>(plane_x_ * gr0_x + plane_y_ * gr0_y), -band, band)};
     reps_.clear();
     RepresentativeSearch search = params_.search;
     search.gap_above = sensor.z;  // the gap rule judges points hit by rising beams

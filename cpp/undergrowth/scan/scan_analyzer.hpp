@@ -55,8 +55,10 @@ public:
     /// the vehicle frame, or the vehicle stands level. The Pipeline sets it from the vehicle's
     /// roll and pitch for every frame: on a slope, the ground under the bumper of a vehicle
     /// pitched up 10 degrees lies 0.07 m above its origin (RAVON), which the rise to the first
-    /// ground return would otherwise add to a step's height. Throws std::invalid_argument if
-    /// either slope is not finite.
+    /// ground return would otherwise add to a step's height. The plane comes from the wheels'
+    /// contacts, which a wheel on a rock or over a step's edge tilts as much as a slope does:
+    /// gr_0 follows it within the ground band (scan.ground_band, 0.1 m) of the origin's
+    /// height. Throws std::invalid_argument if either slope is not finite.
     void SetFootprintPlane(double slope_x, double slope_y);
 
     /// Number of azimuth bins of an unorganised cloud.

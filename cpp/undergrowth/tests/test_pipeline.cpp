@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -89,8 +90,9 @@ TEST(Pipeline, RollAndPitchAreRemovedBeforeTheAnalysis) {
 
 TEST(Pipeline, TheGroundReferenceLiesOnTheSlopeTheVehicleStandsOn) {
     // RAVON (default mount, 0.5 m ahead and 1.4 m up) pitched 25 degrees nose-up on a slope
-    // as steep, heading 0.5 rad: gr_0 beneath the bumper lies on the slope, 0.4 tan 25 above
-    // the origin, and the slope ahead is ground (on the level it would not be:
+    // as steep, heading 0.5 rad: gr_0 beneath the bumper lies on the slope's plane, 0.4 tan 25
+    // above the origin but trusted within the ground band (0.1 m), and the slope ahead is
+    // ground (on the level it would not be:
     // ScanAnalyzer.GroundReferenceLiesOnThePlaneTheVehicleStandsOn).
     const double pitch = 25.0 * 3.14159265358979 / 180.0;
     const Config c;
@@ -116,7 +118,7 @@ TEST(Pipeline, TheGroundReferenceLiesOnTheSlopeTheVehicleStandsOn) {
     p.Process(PointsView::Of(xyz.data(), beams.size()), pose.data(), &cols, nullptr, 0.0, &out,
               nullptr);
     ASSERT_FALSE(out.ground.empty());
-    EXPECT_NEAR(out.ground[0].z, 0.4 * std::tan(pitch), 1e-3);
+    EXPECT_NEAR(out.ground[0].z, std::min(0.4 * std::tan(pitch), 0.1), 1e-6);
     int ground = 0;
     for (std::size_t i = 0; i < beams.size(); ++i) {
         const double x = beams[i].s + foot;

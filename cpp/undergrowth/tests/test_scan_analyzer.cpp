@@ -86,7 +86,8 @@ TEST(ScanAnalyzer, GroundReferenceLiesOnThePlaneTheVehicleStandsOn) {
     // On the level, the ground beneath the bumper (x = 0.4) would lie at the origin's height,
     // 0.19 m below the slope: the first ground return the climb limit lets the surface reach
     // lies 0.35 m higher, and the slope between stands above the surface as an obstacle at
-    // the bumper. On the vehicle's plane gr_0 lies on the slope, and all of it is ground.
+    // the bumper. On the vehicle's plane, trusted within the ground band (0.1 m), gr_0 lies
+    // 0.1 m up, and all of the slope is ground.
     const double deg = 3.14159265358979 / 180.0;
     const double slope = std::tan(25.0 * deg);
     const double foot = 0.5 * std::cos(25.0 * deg) - 1.4 * std::sin(25.0 * deg);
@@ -109,7 +110,7 @@ TEST(ScanAnalyzer, GroundReferenceLiesOnThePlaneTheVehicleStandsOn) {
     a.SetFootprintPlane(slope, 0.0);
     const ScanResult r = a.AnalyzeScan(PointsView::Of(xyz.data(), beams.size()), sensor);
     ASSERT_FALSE(r.ground.empty());
-    EXPECT_NEAR(r.ground[0].z, 0.4 * slope, 1e-4);  // gr_0, at the bumper
+    EXPECT_NEAR(r.ground[0].z, 0.1, 1e-6);  // gr_0, at the bumper: 0.4 tan 25 = 0.19, clamped
     int ground = 0;
     for (std::size_t i = 0; i < beams.size(); ++i) {
         if (!ahead(i)) continue;
@@ -121,6 +122,24 @@ TEST(ScanAnalyzer, GroundReferenceLiesOnThePlaneTheVehicleStandsOn) {
     // The plane is the caller's to give, and must be finite.
     EXPECT_THROW(a.SetFootprintPlane(NAN, 0.0), std::invalid_argument);
     EXPECT_THROW(a.SetFootprintPlane(0.0, INFINITY), std::invalid_argument);
+}
+
+TEST(ScanAnalyzer, AFootprintPlaneTiltedByAWheelOnARockIsTrustedWithinTheGroundBand) {
+    // Level ground, but the plane says 29 degrees nose-down (a front wheel off a step's edge,
+    // as on a simulated trail): gr_0 would lie 0.22 m below the ground at the bumper, and the
+    // ground ahead falls steeply from it. Within the ground band it stays ground.
+    const auto beams = Lms291(Flat());
+    const auto xyz = testing::ToXyz(beams, kSensorX);
+    ScanAnalyzer a{Config()};
+    a.SetFootprintPlane(-std::tan(29.0 * 3.14159265358979 / 180.0), 0.0);
+    const ScanResult r = a.AnalyzeScan(PointsView::Of(xyz.data(), beams.size()), kSensor);
+    ASSERT_FALSE(r.ground.empty());
+    EXPECT_NEAR(r.ground[0].z, -0.1, 1e-6);
+    for (std::size_t i = 0; i < beams.size(); ++i) {
+        if (beams[i].s > 19.9) continue;
+        EXPECT_EQ(Label(r, i), PointClass::kGround) << "s = " << beams[i].s;
+        EXPECT_EQ(r.critical[i], 0) << "s = " << beams[i].s;
+    }
 }
 
 TEST(ScanAnalyzer, SeventyDegreeWallIsNotGround) {
