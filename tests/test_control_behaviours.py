@@ -496,3 +496,96 @@ def test_back_off_retraces_the_way_the_robot_came():
         perceive(track=np.column_stack([-np.arange(0.2, 3.0, 0.2), 0 * np.arange(0.2, 3.0, 0.2)]))
     )
     assert straight.u.curvature == pytest.approx(0.0, abs=1e-9)
+
+
+def _sides_met(point, curvature, crab, half_width, horizon=2.5, dt=0.002):
+    """Travel [m] of the vehicle model (``control.vehicle.Vehicle``, wheels set) at which a
+    world point beside the body first comes closer than half_width to the centre line and
+    closer than it was; inf if not within horizon. The reference for the swept check."""
+    from undergrowth.control.vehicle import Vehicle, VehicleState
+
+    rear_x, front_x = V.front_x - V.length, V.front_x
+    car = Vehicle(CFG)
+    df, dr = car.wheel_angles(curvature, crab)
+    car.state = VehicleState(0.0, 0.0, 0.0, 1.0, df, dr)
+    car.command(1.0, curvature, crab)
+    px, py = point
+
+    def local(st):
+        c, s = math.cos(st.yaw), math.sin(st.yaw)
+        wx, wy = px - st.x, py - st.y
+        return c * wx + s * wy, -s * wx + c * wy
+
+    x, y = local(car.state)
+    limit = (min(abs(y), half_width) if rear_x <= x <= front_x else half_width) - 1e-3
+    travelled = 0.0
+    while travelled < horizon:
+        car.step(dt)
+        travelled += dt  # at 1 m/s along x
+        x, y = local(car.state)
+        if rear_x <= x <= front_x and abs(y) < limit:
+            return travelled
+    return math.inf
+
+
+def test_the_swept_sides_meet_what_the_vehicle_model_drives_into():
+    """The squeeze's side check against the vehicle model itself: for points beside and ahead
+    of the body, arcs both ways, straight and crabbing, the travel before a side meets the
+    point agrees with driving the kinematic vehicle to within one sampling step (0.1 m; a
+    point within a step of the body's end may slip past it between samples, which the
+    margin absorbs)."""
+    from undergrowth.control.behaviours import swept_side_clearance
+
+    evade = EvadeCritical(V)
+    rear_x, hw, _, pivot = evade.body
+    narrow = hw + 0.1
+    points = [
+        (0.5 * (rear_x + pivot), hw + 0.05),  # beside the rear, left
+        (0.0, -(hw + 0.05)),  # beside the front, right
+        (1.5, 0.6),  # ahead, inside the width: met once it comes beside
+        (1.5, -1.2),  # ahead, well outside
+        (rear_x + 0.25, -(hw + 0.08)),  # beside the rear corner, right
+    ]
+    ks = np.array([0.6, 0.3, 0.0, -0.3, -0.6, 0.0, 0.0])
+    crabs = np.array([0.0, 0.0, 0.0, 0.0, 0.0, math.radians(12.0), math.radians(-12.0)])
+    checked = 0
+    for point in points:
+        got = swept_side_clearance(
+            np.array([[point[0], point[1], 1.0]]), ks, crabs, evade.body, narrow, V.front_x, 2.5
+        )
+        for k, c, g in zip(ks, crabs, got, strict=True):
+            want = _sides_met(point, k, c, narrow)
+            if math.isinf(want):
+                assert math.isinf(g) or g > 2.3, (point, k, c, g)
+            else:
+                assert g <= want + 1e-6 and want - g <= 0.1 + 0.02, (point, k, c, g, want)
+                checked += 1
+    assert checked >= 8  # several motions do sweep into their point
+    # known answers: beside the rear on the left, a right turn swings the rear into it at
+    # once, straight ahead and a left turn do not
+    rear_left = np.array([[points[0][0], points[0][1], 1.0]])
+    free = swept_side_clearance(rear_left, np.array([-0.3, 0.0, 0.3]), np.zeros(3), evade.body,
+                                narrow, V.front_x, 2.5)  # fmt: skip
+    assert free[0] <= 0.2 and math.isinf(free[1]) and math.isinf(free[2])
+
+
+def test_a_squeeze_never_sweeps_the_body_into_what_stands_beside_it():
+    """Critical fields beside the body on both sides (0.06 m off on the right, 0.18 m on the
+    left), one 2.9 m ahead, the path 16 degrees to the right: every width but the squeeze is
+    closed. A turn towards the path would swing the front's right side into the right row
+    (the squeeze saw only the corridor ahead before it swept the sides); the squeeze's
+    motion, driven by the vehicle model for the evasion's evade_free, meets no field."""
+    evade = EvadeCritical(V)
+    rear_x, hw, _, _ = evade.body
+    left = [(x, hw + 0.18, 3, 1.0) for x in np.arange(-0.65, 0.4, 0.2)]
+    right = [(x, -(hw + 0.06), 3, 1.0) for x in np.arange(-1.18, -0.1, 0.2)]
+    ahead = [(2.87, 0.32, 3, 1.0)]
+    p = perceive(*left, *right, *ahead, path_bearing=-0.28, path_distance=3.0)
+    k, crab, squeeze = evade.best_bearing(p)
+    assert squeeze
+    narrow = hw + ControlParams().squeeze_margin
+    need = ControlParams().evade_free
+    fields = [(x, y) for x, y, _, _ in left + right + ahead]
+    assert min(_sides_met(f, k, crab, narrow, horizon=need, dt=0.01) for f in fields) > need - 0.1
+    # the turn towards the path sweeps into the right row at once
+    assert min(_sides_met(f, -0.17, 0.0, narrow, horizon=need, dt=0.01) for f in fields) < 0.1

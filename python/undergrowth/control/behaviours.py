@@ -363,6 +363,47 @@ def crab_clearance(
     return out if np.ndim(crab) > 0 else float(out[0])
 
 
+def swept_side_clearance(
+    points: np.ndarray, curvature: np.ndarray, crab: np.ndarray, body: Any, half_width: float,
+    front_x: float, horizon: float, step: float = 0.1,
+) -> np.ndarray:  # fmt: skip
+    """[m] how far each motion runs before the footprint's sides sweep into an obstacle point:
+    before a point beside the body (x within [rear x, front_x]) comes closer than half_width
+    to the centre line, and closer than it already was (a point already that close blocks only
+    the motions that bring it closer still). The motions: an arc at curvature [1/m] about the
+    ICR of RAVON's counter-phase steering (x = body's pivot, y = 1 / curvature), or, where
+    crab [rad] is not 0, straight at that crab angle; sampled every step [m] of travel up to
+    horizon [m]; inf where nothing is met. body: as for :func:`clearance`. A point ahead of
+    the bumper is the corridor's (:func:`clearance`) until the motion brings it beside the
+    body, so this adds what the corridor does not see: the sides and the swinging rear. (A
+    point within a step of the body's end can slip past it between samples; the margin in
+    half_width absorbs that.)"""
+    k = np.asarray(curvature, dtype=float)
+    c = np.asarray(crab, dtype=float)
+    out = np.full(len(k), np.inf)
+    if len(points) == 0 or len(k) == 0:
+        return out
+    rear_x, pivot = body[0], body[3]
+    x0, y0 = points[None, :, 0], points[None, :, 1]
+    beside = (x0 >= rear_x) & (x0 <= front_x)
+    limit = np.where(beside, np.minimum(np.abs(y0), half_width), half_width) - 1e-3
+    crabbing = (c != 0.0)[:, None]
+    straight = (np.abs(k) < 1e-6)[:, None] & ~crabbing
+    radius = 1.0 / np.where(np.abs(k) < 1e-6, 1e-6, k)[:, None]  # the ICR's y
+    dx, dy = x0 - pivot, y0 - radius
+    tan_c = np.tan(c)[:, None]
+    for s in np.arange(step, horizon + 0.5 * step, step):
+        a = k[:, None] * s  # the yaw after s: the point turns by -a about the ICR
+        ca, sa = np.cos(a), np.sin(a)
+        xs = np.where(straight | crabbing, x0 - s, ca * dx + sa * dy + pivot)
+        ys = np.where(crabbing, y0 - s * tan_c, np.where(straight, y0, -sa * dx + ca * dy + radius))
+        hit = ((xs >= rear_x) & (xs <= front_x) & (np.abs(ys) < limit)).any(axis=1)
+        out = np.where(hit & np.isinf(out), s - step, out)
+        if np.all(np.isfinite(out)):
+            break
+    return out
+
+
 def path_clearance(points: np.ndarray, curvature: float, crab: float, hw: float, fx: float):
     """Clearance along the motion: an arc at `curvature`, or straight at `crab` if crabbing."""
     if abs(crab) > 1e-3:
@@ -584,7 +625,12 @@ class EvadeCritical(Behaviour):
         """(curvature [1/m], crab [rad], squeezing) to steer for: the candidate (an arc to a
         bearing, or a parallel-steering sideways move) free for evade_free if any is, nearest
         the path's bearing, preferring the side already chosen and arcs over crabbing.
-        Squeezing: only the narrow squeeze margin is free."""
+        Three widths in turn, the first that leaves a candidate free: the footprint plus
+        corridor_margin, with the turning rule beside the body (``clearance``'s body); the
+        footprint plus squeeze_margin, with the turning rule; the same width with the body's
+        sides swept along each motion instead of the turning rule (squeezing, at
+        squeeze_speed). Obstacle field centres stay squeeze_margin (half a field) off the
+        footprint at every width, so the field does too."""
         pts = p.points(True, self.vehicle)
         look, need, fx = self.p.lookahead, self.p.evade_free, self.vehicle.front_x
         arcs, bearings = 2.0 * np.sin(self.bearings) / look, self.bearings
@@ -600,14 +646,22 @@ class EvadeCritical(Behaviour):
         crab = np.concatenate([np.zeros(nb), self.crabs])
         heading = np.concatenate([bearings, self.crabs])
         w = 0.5 * self.vehicle.width
-        hws = (self.half_width, w, w + self.p.squeeze_margin)
+        narrow = w + self.p.squeeze_margin
+        hws = (self.half_width, narrow, narrow)
         wider = np.full(len(curv), need)
         squeeze = False
         for level, hw in enumerate(hws):
-            body = self.body if level < len(hws) - 1 else None  # squeezing: sides brush
+            squeeze = level == len(hws) - 1
+            # squeezing: the turning rule (nothing beside the body within side_margin) would
+            # close every gap narrower than the body plus twice that; the sides are swept
+            # along each motion instead, so they keep squeeze_margin too
+            body = None if squeeze else self.body
             free = np.concatenate([clearance(pts, curv[:nb], hw, fx, body),
                                    crab_clearance(pts, self.crabs, hw, fx, body)])  # fmt: skip
-            squeeze = level == len(hws) - 1
+            if squeeze:
+                free = np.minimum(
+                    free, swept_side_clearance(pts, curv, crab, self.body, hw, fx, need)
+                )
             if np.any(free >= need):
                 break
             wider = free

@@ -70,9 +70,10 @@ class ControlParams:
     stop_margin: float = 0.35  # [m] stop this far before a critical obstacle (plus braking)
     corridor_margin: float = 0.2  # [m] lateral margin of the swept corridor on each side
     side_margin: float = 0.25  # [m] no turning towards a critical obstacle this close beside
-    # [m] margin where nothing wider is free (squeezing, at squeeze_speed): the centre of an
-    # obstacle field (0.2 m) at least this far beyond the footprint's edge, so the field stays
-    # outside it (-0.2, accepting fields a field deep inside, let true branch tips touch;
+    # [m] the evasion's narrower widths (EvadeCritical.best_bearing), the last of them
+    # squeezing at squeeze_speed: the centre of an obstacle field (0.2 m) at least this far
+    # beyond the footprint's edge, so the field stays outside it, along the sides too while
+    # squeezing (-0.2, accepting fields a field deep inside, let true branch tips touch;
     # docs/control.md measures both)
     squeeze_margin: float = 0.1
     squeeze_speed: float = 0.8  # [m/s] through such a gap (not creeping: a slow pass lets
