@@ -498,7 +498,7 @@ def test_back_off_retraces_the_way_the_robot_came():
     assert straight.u.curvature == pytest.approx(0.0, abs=1e-9)
 
 
-def _sides_met(point, curvature, crab, half_width, horizon=2.5, dt=0.002):
+def _sides_met(point, curvature, crab, half_width, horizon=2.5, dt=0.002, speed=1.0):
     """Travel [m] of the vehicle model (``control.vehicle.Vehicle``, wheels set) at which a
     world point beside the body first comes closer than half_width to the centre line and
     closer than it was; inf if not within horizon. The reference for the swept check."""
@@ -507,8 +507,8 @@ def _sides_met(point, curvature, crab, half_width, horizon=2.5, dt=0.002):
     rear_x, front_x = V.front_x - V.length, V.front_x
     car = Vehicle(CFG)
     df, dr = car.wheel_angles(curvature, crab)
-    car.state = VehicleState(0.0, 0.0, 0.0, 1.0, df, dr)
-    car.command(1.0, curvature, crab)
+    car.state = VehicleState(0.0, 0.0, 0.0, speed, df, dr)
+    car.command(speed, curvature, crab)
     px, py = point
 
     def local(st):
@@ -521,7 +521,7 @@ def _sides_met(point, curvature, crab, half_width, horizon=2.5, dt=0.002):
     travelled = 0.0
     while travelled < horizon:
         car.step(dt)
-        travelled += dt  # at 1 m/s along x
+        travelled += abs(speed) * dt  # along x
         x, y = local(car.state)
         if rear_x <= x <= front_x and abs(y) < limit:
             return travelled
@@ -561,6 +561,19 @@ def test_the_swept_sides_meet_what_the_vehicle_model_drives_into():
                 assert g <= want + 1e-6 and want - g <= 0.1 + 0.02, (point, k, c, g, want)
                 checked += 1
     assert checked >= 8  # several motions do sweep into their point
+    # and backwards: the same motions reversed
+    checked = 0
+    for point in [*points, (rear_x - 0.3, 0.3)]:  # the last behind the rear
+        got = swept_side_clearance(np.array([[point[0], point[1], 1.0]]), ks, crabs, evade.body,
+                                   narrow, V.front_x, 2.5, reverse=True)  # fmt: skip
+        for k, c, g in zip(ks, crabs, got, strict=True):
+            want = _sides_met(point, k, c, narrow, speed=-1.0)
+            if math.isinf(want):
+                assert math.isinf(g) or g > 2.3, (point, k, c, g)
+            else:
+                assert g <= want + 1e-6 and want - g <= 0.1 + 0.02, (point, k, c, g, want)
+                checked += 1
+    assert checked >= 8
     # known answers: beside the rear on the left, a right turn swings the rear into it at
     # once, straight ahead and a left turn do not
     rear_left = np.array([[points[0][0], points[0][1], 1.0]])
@@ -589,3 +602,74 @@ def test_a_squeeze_never_sweeps_the_body_into_what_stands_beside_it():
     assert min(_sides_met(f, k, crab, narrow, horizon=need, dt=0.01) for f in fields) > need - 0.1
     # the turn towards the path sweeps into the right row at once
     assert min(_sides_met(f, -0.17, 0.0, narrow, horizon=need, dt=0.01) for f in fields) < 0.1
+
+
+def test_a_route_behind_with_the_forward_turn_blocked_is_turned_to_by_reversing():
+    """The look-ahead point 150 degrees to the left, a wall ahead and to the left within the
+    tightest left turn's first metre: the network reverses on the tightest turn to the
+    right, which the vehicle model shows turning the heading left, towards the point; the
+    evasion and the path are silenced meanwhile. It ends once the point lies within
+    turn_done_deg of ahead."""
+    from undergrowth.control.vehicle import Vehicle, VehicleState
+
+    wall = [(1.0, y, 3, 1.0) for y in np.arange(-1.0, 2.01, 0.2)]
+    wall += [(x, 1.6, 3, 1.0) for x in np.arange(-0.4, 1.0, 0.2)]
+    net = Network(V)
+    behind = math.radians(150.0)
+    d = net.step(perceive(*wall, path_bearing=behind, speed=0.0, t=0.0))
+    assert d.mode == "turn_around" and d.command.speed < 0.0
+    assert d.command.curvature == pytest.approx(-net.turn.max_curvature)
+    assert d.states["evade_critical"].a == 0.0 and d.states["follow_path"].a == 0.0
+    car = Vehicle(CFG)
+    car.state = VehicleState(0.0, 0.0, 0.0, 0.0, *car.wheel_angles(d.command.curvature))
+    car.command(d.command.speed, d.command.curvature)
+    for _ in range(100):
+        car.step(0.02)
+    assert car.state.x < 0.0 and car.state.yaw > 0.2  # backed up, heading swung left
+    # still behind: it goes on; within turn_done_deg of ahead: it ends
+    assert net.step(perceive(*wall, path_bearing=math.radians(120.0), speed=-0.4, t=0.1)).mode == (
+        "turn_around"
+    )
+    d = net.step(perceive(*wall, path_bearing=math.radians(60.0), speed=-0.4, t=0.2))
+    assert d.mode != "turn_around" and net.turn.turns == 1
+
+
+def test_no_turn_around_when_the_forward_turn_is_free_or_the_rear_is_blocked():
+    behind = math.radians(150.0)
+    # nothing in the way: the tightest forward turn does it (FollowPath)
+    d = Network(V).step(perceive(path_bearing=behind, speed=0.0))
+    assert d.mode != "turn_around" and d.command.speed > 0.0
+    # the way forward blocked, but a critical field right behind the rear
+    wall = [(1.0, y, 3, 1.0) for y in np.arange(-1.0, 2.01, 0.2)]
+    rear_x = V.front_x - V.length
+    d = Network(V).step(perceive(*wall, (rear_x - 0.2, 0.0, 3, 1.0), path_bearing=behind))
+    assert d.mode != "turn_around"
+    # ahead, not behind: no turn either
+    d = Network(V).step(perceive(*wall, path_bearing=math.radians(60.0)))
+    assert d.mode != "turn_around"
+
+
+def test_the_turn_around_ends_after_turn_reverse_metres():
+    wall = [(1.0, y, 3, 1.0) for y in np.arange(-1.0, 2.01, 0.2)]
+    net = Network(V)
+    behind = math.radians(150.0)
+    t, steps = 0.0, 0
+    d = net.step(perceive(*wall, path_bearing=behind, speed=0.0, t=t))
+    assert d.mode == "turn_around"
+    while d.mode == "turn_around" and steps < 1000:
+        t += 0.1
+        steps += 1
+        d = net.step(perceive(*wall, path_bearing=behind, speed=-0.4, t=t))
+    assert t == pytest.approx(ControlParams().turn_reverse / 0.4, abs=0.15)
+
+
+def test_no_turn_around_that_would_swing_the_front_into_a_trunk():
+    """Reversing on the tightest turn swings the front out: a trunk beside the front-left
+    corner, which the forward turn leaves alone, stops the turn-around from starting."""
+    wall = [(1.0, y, 3, 1.0) for y in np.arange(-1.0, 2.01, 0.2)]
+    hw = 0.5 * V.width
+    trunk = [(0.2, hw + 0.15, 3, 1.0), (0.4, hw + 0.15, 3, 1.0)]
+    behind = math.radians(150.0)
+    assert Network(V).step(perceive(*wall, path_bearing=behind)).mode == "turn_around"
+    d = Network(V).step(perceive(*wall, *trunk, path_bearing=behind))
+    assert d.mode != "turn_around"

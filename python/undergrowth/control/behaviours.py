@@ -365,7 +365,7 @@ def crab_clearance(
 
 def swept_side_clearance(
     points: np.ndarray, curvature: np.ndarray, crab: np.ndarray, body: Any, half_width: float,
-    front_x: float, horizon: float, step: float = 0.1,
+    front_x: float, horizon: float, step: float = 0.1, reverse: bool = False,
 ) -> np.ndarray:  # fmt: skip
     """[m] how far each motion runs before the footprint's sides sweep into an obstacle point:
     before a point beside the body (x within [rear x, front_x]) comes closer than half_width
@@ -377,7 +377,8 @@ def swept_side_clearance(
     the bumper is the corridor's (:func:`clearance`) until the motion brings it beside the
     body, so this adds what the corridor does not see: the sides and the swinging rear. (A
     point within a step of the body's end can slip past it between samples; the margin in
-    half_width absorbs that.)"""
+    half_width absorbs that.) reverse: the same motions driven backwards (a point behind the
+    rear is then met as it comes beside the body)."""
     k = np.asarray(curvature, dtype=float)
     c = np.asarray(crab, dtype=float)
     out = np.full(len(k), np.inf)
@@ -392,13 +393,14 @@ def swept_side_clearance(
     radius = 1.0 / np.where(np.abs(k) < 1e-6, 1e-6, k)[:, None]  # the ICR's y
     dx, dy = x0 - pivot, y0 - radius
     tan_c = np.tan(c)[:, None]
-    for s in np.arange(step, horizon + 0.5 * step, step):
+    for travel in np.arange(step, horizon + 0.5 * step, step):
+        s = -travel if reverse else travel  # along x
         a = k[:, None] * s  # the yaw after s: the point turns by -a about the ICR
         ca, sa = np.cos(a), np.sin(a)
         xs = np.where(straight | crabbing, x0 - s, ca * dx + sa * dy + pivot)
         ys = np.where(crabbing, y0 - s * tan_c, np.where(straight, y0, -sa * dx + ca * dy + radius))
         hit = ((xs >= rear_x) & (xs <= front_x) & (np.abs(ys) < limit)).any(axis=1)
-        out = np.where(hit & np.isinf(out), s - step, out)
+        out = np.where(hit & np.isinf(out), travel - step, out)
         if np.all(np.isfinite(out)):
             break
     return out
@@ -779,6 +781,78 @@ class BackOff(Behaviour):
         x, y = behind[far[-1]] if len(far) else behind[int(np.argmax(d))]
         k = 2.0 * y / max(x * x + y * y, 1e-6)
         return clamp(k, -self.p.retrace_max_curvature, self.p.retrace_max_curvature)
+
+
+class TurnAround(Behaviour):
+    """The path's look-ahead point lies behind (more than turn_behind_deg off the heading, the
+    route replanned the other way round what blocks it) and the tightest forward turn towards
+    it is blocked within turn_blocked [m] (the turning rule beside the body included): reverse
+    at reverse_speed on the tightest turn the other way, which swings the heading towards the
+    point, as a driver's three-point turn, until the point lies within turn_done_deg of ahead,
+    turn_reverse [m] are reversed, or a critical obstacle stands within 0.4 m behind or the
+    body's sides would sweep into one (``swept_side_clearance`` reversing). Without
+    it the evasion, active before the obstacles ahead, picked a new forward arc every cycle and
+    drove the robot on away from the route (held-out courses 9005, 10008, 12006)."""
+
+    name = "turn_around"
+    REAR_GAP = 0.4  # [m] a critical obstacle this close behind the footprint ends the turn
+    START_FREE = 1.0  # [m] the reversing turn's body sweep must be free this far to start
+    STOP_FREE = 0.2  # [m] and ends the turn once free less than this
+
+    def __init__(self, vehicle: Any, params: ControlParams | None = None) -> None:
+        super().__init__(vehicle, params)
+        self.active = False
+        self.side = 0  # +1: the point lies to the left
+        self.reversed = 0.0  # [m] in this turn
+        self.turns = 0
+        self._last_t: float | None = None
+
+    def _rear_blocked(self, p: Perception) -> bool:
+        pts = p.points(True, self.vehicle)
+        rear_x = self.vehicle.front_x - self.vehicle.length
+        hw = 0.5 * self.vehicle.width + self.p.squeeze_margin
+        behind = pts[(pts[:, 0] < rear_x) & (np.abs(pts[:, 1]) < hw)]
+        return bool(len(behind) and float(rear_x - behind[:, 0].max()) < self.REAR_GAP)
+
+    def _reverse_free(self, p: Perception, side: int) -> float:
+        """[m] the reversing turn runs before the body's sides sweep into a critical field
+        (counter-phase steering swings the front out as the rear turns in)."""
+        k = np.array([-side * self.max_curvature])
+        w = 0.5 * self.vehicle.width + self.p.squeeze_margin
+        return float(swept_side_clearance(p.points(True, self.vehicle), k, np.zeros(1), self.body,
+                                          w, self.vehicle.front_x, self.START_FREE,
+                                          reverse=True)[0])  # fmt: skip
+
+    def observe(self, p: Perception) -> None:
+        """Starts and ends the turn (once per cycle, before ``evaluate``)."""
+        dt = 0.0 if self._last_t is None else max(p.t - self._last_t, 0.0)
+        self._last_t = p.t
+        b = p.path_bearing
+        if self.active:
+            self.reversed += max(-p.speed, 0.0) * dt
+            done = abs(b) < math.radians(self.p.turn_done_deg)
+            blocked = self._rear_blocked(p) or self._reverse_free(p, self.side) < self.STOP_FREE
+            if done or self.reversed >= self.p.turn_reverse or blocked:
+                self.active = False
+            return
+        if abs(b) < math.radians(self.p.turn_behind_deg) or p.speed > self.p.turn_max_speed:
+            return
+        side = 1 if b > 0.0 else -1
+        w = 0.5 * self.vehicle.width + self.p.squeeze_margin
+        pts = p.points(True, self.vehicle)
+        free = clearance(pts, side * self.max_curvature, w, self.vehicle.front_x, self.body)
+        if free >= self.p.turn_blocked or self._rear_blocked(p):
+            return
+        if self._reverse_free(p, side) >= self.START_FREE:
+            self.active, self.side, self.reversed = True, side, 0.0
+            self.turns += 1
+
+    def stimulation(self, p: Perception) -> float:
+        return 1.0 if self.active else 0.0
+
+    def output(self, p: Perception) -> Command:
+        # reversing, the yaw turns opposite to the curvature's sign
+        return Command(-self.p.reverse_speed, -self.side * self.max_curvature)
 
 
 def weighted_fusion(states: list[State]) -> tuple[float, Command]:

@@ -2,9 +2,12 @@
 fusion nodes (iB2C style, paper Sec. III and VII).
 
     back_off        inhibits  slow_down, tactile_creep, stop_critical, evade_critical,
-                              follow_path (it owns the robot while it backs off)
+                              follow_path, turn_around (it owns the robot while it backs off)
+    turn_around     inhibits  slow_down, tactile_creep, stop_critical, evade_critical,
+                              follow_path (it owns the robot while it reverses)
     evade_critical  inhibits  follow_path (its steering takes over as it grows active)
-    motion fusion   weighted by activity over follow_path, evade_critical, back_off
+    motion fusion   weighted by activity over follow_path, evade_critical, back_off,
+                    turn_around
     safety fusion   the smallest allowed forward speed over slow_down, tactile_creep,
                     stop_critical (backing off is limited by back_off itself: the rear map)
 """
@@ -24,6 +27,7 @@ from undergrowth.control.behaviours import (
     State,
     StopCritical,
     TactileCreep,
+    TurnAround,
     min_speed_fusion,
     weighted_fusion,
 )
@@ -57,19 +61,23 @@ class Network:
         self.stop = StopCritical(vehicle, self.p)
         self.evade = EvadeCritical(vehicle, self.p)
         self.back = BackOff(vehicle, self.p, evade=self.evade)
+        self.turn = TurnAround(vehicle, self.p)
         self._stopped = False
 
     def step(self, p: Perception) -> Decision:
         self.back.observe(p, self._stopped)
         self.creep.observe(p)
+        self.turn.observe(p)
         back = self.back.evaluate(p)
         mark, self.back.mark = self.back.mark, None
-        slow = self.slow.evaluate(p, back.a)
-        creep = self.creep.evaluate(p, back.a)
-        stop = self.stop.evaluate(p, back.a)
-        evade = self.evade.evaluate(p, back.a)
-        follow = self.follow.evaluate(p, max(back.a, evade.a))
-        _, motion = weighted_fusion([follow, evade, back])
+        turn = self.turn.evaluate(p, back.a)
+        reverse = max(back.a, turn.a)
+        slow = self.slow.evaluate(p, reverse)
+        creep = self.creep.evaluate(p, reverse)
+        stop = self.stop.evaluate(p, reverse)
+        evade = self.evade.evaluate(p, reverse)
+        follow = self.follow.evaluate(p, max(reverse, evade.a))
+        _, motion = weighted_fusion([follow, evade, back, turn])
         allowed = min_speed_fusion([slow, creep, stop], self.vehicle.max_speed)
         squeeze = evade.a > 0.0 and evade.u.speed <= self.p.squeeze_speed
         if squeeze:  # squeezing through a gap only the narrow margin leaves
@@ -78,6 +86,8 @@ class Network:
         self._stopped = stop.a > 0.0
         if back.a > 0.0:
             mode = "back_off"
+        elif turn.a > 0.0:
+            mode = "turn_around"
         elif stop.a > 0.0:
             mode = "stop"
         elif creep.a > 0.0:
@@ -92,6 +102,6 @@ class Network:
             mode = "follow"
         else:
             mode = "done"
-        states = {s.name: s for s in (follow, slow, creep, stop, evade, back)}
+        states = {s.name: s for s in (follow, slow, creep, stop, evade, back, turn)}
         cmd = Command(speed, motion.curvature, motion.crab)
         return Decision(cmd, allowed, mode, states, mark)

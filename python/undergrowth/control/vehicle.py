@@ -90,6 +90,15 @@ class ControlParams:
     # [m] forward driving remembered as driven over (behaviours.Swept): tactile obstacles in
     # fields the footprint covered are not crept up to again (after a back-off, a loop); 0: off
     swept_length: float = 30.0
+    # the turn-around (behaviours.TurnAround): the path's look-ahead point more than
+    # turn_behind_deg off the heading, the tightest forward turn towards it blocked within
+    # turn_blocked [m], at most turn_max_speed [m/s]: reverse on the tightest turn the other way
+    # until the point lies within turn_done_deg, or turn_reverse [m] are reversed
+    turn_behind_deg: float = 120.0
+    turn_blocked: float = 1.5
+    turn_max_speed: float = 1.2
+    turn_done_deg: float = 90.0
+    turn_reverse: float = 3.0
     stall_time: float = 2.0  # [s] stopped this long by a critical obstacle: back off
     # route (navigation layer above the behaviours, python/undergrowth/control/planner.py)
     # [s] between routes over the map's critical cells; 0: no route, the behaviours follow

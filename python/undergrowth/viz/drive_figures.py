@@ -22,6 +22,7 @@ MODE_COLORS = {
     "creep": "#ef6c00",
     "stop": "#b71c1c",
     "back_off": "#e53935",
+    "turn_around": "#6d4c41",
     "done": "#1565c0",
 }
 _CRITICAL = (3, 4, 6, 7)
