@@ -45,11 +45,14 @@ __all__ = [
     "Swept",
     "TactileCreep",
     "Track",
+    "TurnAround",
+    "critical_behind",
     "driven_over",
     "fence_points",
     "maximum_fusion",
     "min_speed_fusion",
     "obstacle_points",
+    "swept_side_clearance",
     "to_vehicle_frame",
     "weighted_fusion",
 ]
@@ -363,6 +366,15 @@ def crab_clearance(
     return out if np.ndim(crab) > 0 else float(out[0])
 
 
+def critical_behind(p: Perception, vehicle: Any, half_width: float, gap: float) -> bool:
+    """True if a critical obstacle stands behind the footprint, within half_width [m] of the
+    centre line and closer than gap [m] to the rear (backing into it is blocked)."""
+    pts = p.points(True, vehicle)
+    rear_x = vehicle.front_x - vehicle.length
+    behind = pts[(pts[:, 0] < rear_x) & (np.abs(pts[:, 1]) < half_width)]
+    return bool(len(behind) and float(rear_x - behind[:, 0].max()) < gap)
+
+
 def swept_side_clearance(
     points: np.ndarray, curvature: np.ndarray, crab: np.ndarray, body: Any, half_width: float,
     front_x: float, horizon: float, step: float = 0.1, reverse: bool = False,
@@ -389,8 +401,9 @@ def swept_side_clearance(
     beside = (x0 >= rear_x) & (x0 <= front_x)
     limit = np.where(beside, np.minimum(np.abs(y0), half_width), half_width) - 1e-3
     crabbing = (c != 0.0)[:, None]
-    straight = (np.abs(k) < 1e-6)[:, None] & ~crabbing
-    radius = 1.0 / np.where(np.abs(k) < 1e-6, 1e-6, k)[:, None]  # the ICR's y
+    no_turn = np.abs(k) < 1e-6
+    straight = no_turn[:, None] & ~crabbing
+    radius = 1.0 / np.where(no_turn, 1e-6, k)[:, None]  # the ICR's y
     dx, dy = x0 - pivot, y0 - radius
     tan_c = np.tan(c)[:, None]
     for travel in np.arange(step, horizon + 0.5 * step, step):
@@ -754,10 +767,7 @@ class BackOff(Behaviour):
     def stimulation(self, p: Perception) -> float:
         if self.remaining <= 0.0:
             return 0.0
-        rear = p.points(True, self.vehicle)
-        rear_x = self.vehicle.front_x - self.vehicle.length
-        behind = rear[(rear[:, 0] < rear_x) & (np.abs(rear[:, 1]) < 0.5 * self.vehicle.width)]
-        if len(behind) and float(rear_x - behind[:, 0].max()) < 0.3:
+        if critical_behind(p, self.vehicle, 0.5 * self.vehicle.width, 0.3):
             self.remaining = 0.0
             return 0.0
         return 1.0
@@ -807,20 +817,20 @@ class TurnAround(Behaviour):
         self.turns = 0
         self._last_t: float | None = None
 
+    @property
+    def narrow(self) -> float:
+        """[m] the half width it keeps critical fields off: the footprint plus squeeze_margin."""
+        return 0.5 * self.vehicle.width + self.p.squeeze_margin
+
     def _rear_blocked(self, p: Perception) -> bool:
-        pts = p.points(True, self.vehicle)
-        rear_x = self.vehicle.front_x - self.vehicle.length
-        hw = 0.5 * self.vehicle.width + self.p.squeeze_margin
-        behind = pts[(pts[:, 0] < rear_x) & (np.abs(pts[:, 1]) < hw)]
-        return bool(len(behind) and float(rear_x - behind[:, 0].max()) < self.REAR_GAP)
+        return critical_behind(p, self.vehicle, self.narrow, self.REAR_GAP)
 
     def _reverse_free(self, p: Perception, side: int) -> float:
         """[m] the reversing turn runs before the body's sides sweep into a critical field
         (counter-phase steering swings the front out as the rear turns in)."""
         k = np.array([-side * self.max_curvature])
-        w = 0.5 * self.vehicle.width + self.p.squeeze_margin
         return float(swept_side_clearance(p.points(True, self.vehicle), k, np.zeros(1), self.body,
-                                          w, self.vehicle.front_x, self.START_FREE,
+                                          self.narrow, self.vehicle.front_x, self.START_FREE,
                                           reverse=True)[0])  # fmt: skip
 
     def observe(self, p: Perception) -> None:
@@ -838,9 +848,9 @@ class TurnAround(Behaviour):
         if abs(b) < math.radians(self.p.turn_behind_deg) or p.speed > self.p.turn_max_speed:
             return
         side = 1 if b > 0.0 else -1
-        w = 0.5 * self.vehicle.width + self.p.squeeze_margin
         pts = p.points(True, self.vehicle)
-        free = clearance(pts, side * self.max_curvature, w, self.vehicle.front_x, self.body)
+        free = clearance(pts, side * self.max_curvature, self.narrow, self.vehicle.front_x,
+                         self.body)  # fmt: skip
         if free >= self.p.turn_blocked or self._rear_blocked(p):
             return
         if self._reverse_free(p, side) >= self.START_FREE:
