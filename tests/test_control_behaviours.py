@@ -609,7 +609,7 @@ def test_a_route_behind_with_the_forward_turn_blocked_is_turned_to_by_reversing(
     tightest left turn's first metre: the network reverses on the tightest turn to the
     right, which the vehicle model shows turning the heading left, towards the point; the
     evasion and the path are silenced meanwhile. It ends once the point lies within
-    turn_done_deg of ahead."""
+    turn_done_deg of ahead and the forward turn towards it is free."""
     from undergrowth.control.vehicle import Vehicle, VehicleState
 
     wall = [(1.0, y, 3, 1.0) for y in np.arange(-1.0, 2.01, 0.2)]
@@ -626,11 +626,11 @@ def test_a_route_behind_with_the_forward_turn_blocked_is_turned_to_by_reversing(
     for _ in range(100):
         car.step(0.02)
     assert car.state.x < 0.0 and car.state.yaw > 0.2  # backed up, heading swung left
-    # still behind: it goes on; within turn_done_deg of ahead: it ends
+    # still behind: it goes on; within turn_done_deg of ahead, backed clear of the wall: it ends
     assert net.step(perceive(*wall, path_bearing=math.radians(120.0), speed=-0.4, t=0.1)).mode == (
         "turn_around"
     )
-    d = net.step(perceive(*wall, path_bearing=math.radians(60.0), speed=-0.4, t=0.2))
+    d = net.step(perceive(path_bearing=math.radians(60.0), speed=-0.4, t=0.2))
     assert d.mode != "turn_around" and net.turn.turns == 1
 
 
@@ -661,6 +661,22 @@ def test_the_turn_around_ends_after_turn_reverse_metres():
         steps += 1
         d = net.step(perceive(*wall, path_bearing=behind, speed=-0.4, t=t))
     assert t == pytest.approx(ControlParams().turn_reverse / 0.4, abs=0.15)
+
+
+def test_the_turn_around_goes_on_while_the_forward_turn_is_still_blocked():
+    """The point within turn_done_deg ends the turn only once the tightest forward turn
+    towards it is free: else the evasion turns the other way and the point falls behind
+    again (the robot rocked to and fro before a ditch's end)."""
+    wall = [(1.0, y, 3, 1.0) for y in np.arange(-1.0, 2.01, 0.2)]
+    net = Network(V)
+    assert net.step(perceive(*wall, path_bearing=math.radians(150.0), speed=0.0)).mode == (
+        "turn_around"
+    )
+    ahead = math.radians(ControlParams().turn_done_deg - 30.0)
+    d = net.step(perceive(*wall, path_bearing=ahead, speed=-0.4, t=0.1))
+    assert d.mode == "turn_around"  # within turn_done_deg, the forward turn still blocked
+    d = net.step(perceive(path_bearing=ahead, speed=-0.4, t=0.2))
+    assert d.mode != "turn_around"  # and free
 
 
 def test_no_turn_around_that_would_swing_the_front_into_a_trunk():

@@ -798,11 +798,12 @@ class TurnAround(Behaviour):
     route replanned the other way round what blocks it) and the tightest forward turn towards
     it is blocked within turn_blocked [m] (the turning rule beside the body included): reverse
     at reverse_speed on the tightest turn the other way, which swings the heading towards the
-    point, as a driver's three-point turn, until the point lies within turn_done_deg of ahead,
-    turn_reverse [m] are reversed, or a critical obstacle stands within 0.4 m behind or the
-    body's sides would sweep into one (``swept_side_clearance`` reversing). Without
-    it the evasion, active before the obstacles ahead, picked a new forward arc every cycle and
-    drove the robot on away from the route (held-out courses 9005, 10008, 12006)."""
+    point, as a driver's three-point turn, until the point lies within turn_done_deg of ahead
+    with that forward turn free for turn_blocked, turn_reverse [m] are reversed, or a critical
+    obstacle stands within 0.4 m behind or the body's sides would sweep into one
+    (``swept_side_clearance`` reversing). Without it the evasion, active before the obstacles
+    ahead, picked a new forward arc every cycle and drove the robot on away from the route
+    (held-out courses 9005, 10008, 12006)."""
 
     name = "turn_around"
     REAR_GAP = 0.4  # [m] a critical obstacle this close behind the footprint ends the turn
@@ -825,6 +826,12 @@ class TurnAround(Behaviour):
     def _rear_blocked(self, p: Perception) -> bool:
         return critical_behind(p, self.vehicle, self.narrow, self.REAR_GAP)
 
+    def _forward_free(self, p: Perception, side: int) -> float:
+        """[m] the tightest forward turn to the side runs before a critical field (the
+        turning rule beside the body included)."""
+        return clearance(p.points(True, self.vehicle), side * self.max_curvature, self.narrow,
+                         self.vehicle.front_x, self.body)  # fmt: skip
+
     def _reverse_free(self, p: Perception, side: int) -> float:
         """[m] the reversing turn runs before the body's sides sweep into a critical field
         (counter-phase steering swings the front out as the rear turns in)."""
@@ -840,7 +847,13 @@ class TurnAround(Behaviour):
         b = p.path_bearing
         if self.active:
             self.reversed += max(-p.speed, 0.0) * dt
-            done = abs(b) < math.radians(self.p.turn_done_deg)
+            # done once the point lies within turn_done_deg and the tightest forward turn
+            # towards it is free for turn_blocked: with that turn still blocked the evasion
+            # turned the other way, the point fell behind again, and the robot rocked to and
+            # fro in place (held-out 18009: 60 s creeping before a ditch's end)
+            done = abs(b) < math.radians(self.p.turn_done_deg) and (
+                self._forward_free(p, self.side) >= self.p.turn_blocked
+            )
             blocked = self._rear_blocked(p) or self._reverse_free(p, self.side) < self.STOP_FREE
             if done or self.reversed >= self.p.turn_reverse or blocked:
                 self.active = False
@@ -848,10 +861,7 @@ class TurnAround(Behaviour):
         if abs(b) < math.radians(self.p.turn_behind_deg) or p.speed > self.p.turn_max_speed:
             return
         side = 1 if b > 0.0 else -1
-        pts = p.points(True, self.vehicle)
-        free = clearance(pts, side * self.max_curvature, self.narrow, self.vehicle.front_x,
-                         self.body)  # fmt: skip
-        if free >= self.p.turn_blocked or self._rear_blocked(p):
+        if self._forward_free(p, side) >= self.p.turn_blocked or self._rear_blocked(p):
             return
         if self._reverse_free(p, side) >= self.START_FREE:
             self.active, self.side, self.reversed = True, side, 0.0
