@@ -154,6 +154,44 @@ def test_the_route_keeps_its_side_of_an_obstacle_when_both_sides_cost_about_the_
         assert side(router) == expect  # kept (hysteresis), or flipped without it
 
 
+def test_a_place_the_robot_backed_off_from_twice_moves_the_route_away_from_it():
+    """One back-off leaves the route where it was (the contact's mark is the answer); a second
+    at the same place makes the route pay for passing it, and it takes another line."""
+    from undergrowth.control.loop import PathSensor, Router, _failure_cost
+    from undergrowth.control.planner import Grid
+    from undergrowth.control.vehicle import ControlParams
+
+    disc = np.array([(8.0 + 0.8 * math.cos(a), 0.8 * math.sin(a))
+                     for a in np.linspace(0, 2 * math.pi, 60)])  # fmt: skip
+    world = _Cells(disc)
+
+    def passing(router, x, y):  # [m] the route's nearest approach to (x, y)
+        return float(np.min(np.hypot(router.route.w[:, 0] - x, router.route.w[:, 1] - y)))
+
+    trail = PathSensor(np.array([(0.0, 0.0), (40.0, 0.0)]), 3.0)
+    router = Router(ControlParams(), trail)
+    router.replan(world, 1.0, 0.5)
+    way = router.route.w
+    y = float(way[np.argmin(np.abs(way[:, 0] - 8.0))][1])  # where it passes the disc
+    assert y > 1.0  # round the left side
+    router.note_failure(8.0, y)  # stuck there
+    router.replan(world, 1.0, 0.5)
+    assert passing(router, 8.0, y) < 0.2  # the same line
+    router.note_failure(8.0, y + 0.1)  # and again
+    router.replan(world, 1.0, 0.5)
+    assert passing(router, 8.0, y) > 0.9  # another line
+    unpaid = Router(ControlParams(fail_cost=0.0), trail)
+    unpaid.failures = list(router.failures)
+    unpaid.replan(world, 1.0, 0.5)
+    assert passing(unpaid, 8.0, y) < 0.2
+    # the cost: 1 at the repeated failure, falling to 0 at fail_radius, nothing far away
+    grid = Grid.from_points(disc, (8.0, 0.0), 5.0)
+    cost = _failure_cost(grid, router.failures, 1.5)
+    assert cost[grid.cell(8.0, y + 0.1)] == pytest.approx(1.0, abs=0.1)
+    assert cost[grid.cell(8.0, -y)] == 0.0
+    assert _failure_cost(grid, [(7.0, 1.3), (12.0, 1.3)], 1.5).max() == 0.0  # two places
+
+
 def test_trail_progress_moves_on_after_a_detour_wide_of_the_trail():
     """A robot that left the trail for a wide detour and rejoins it near its end: progress
     must reach the end, not stay at the corner where the detour began (the nearest point

@@ -161,6 +161,14 @@ class Router:
         self.p, self.trail, self.fence = params, trail, fence
         self.route: PathSensor | None = None
         self.last = -math.inf
+        self.failures: list[tuple[float, float]] = []
+
+    def note_failure(self, x: float, y: float) -> None:
+        """A back-off began with the robot's front at world (x, y): the way there failed.
+        A second failure within fail_radius of an earlier one makes the route pay fail_cost
+        more per metre near it (``_failure_cost``), and the route is replanned at once."""
+        self.failures.append((float(x), float(y)))
+        self.last = -math.inf
 
     def replan(self, perception: Any, x: float, y: float) -> None:
         from undergrowth.control.planner import Grid, distance_to_polyline, plan
@@ -176,6 +184,9 @@ class Router:
             # hysteresis: the way already taken costs less, so two ways of about the same cost
             # round an obstacle do not take turns (the robot stopped and backed off between them)
             extra = extra - p.route_keep * _near_cells(grid, self.route.w)
+        if self.failures and p.fail_cost > 0.0:
+            # where the robot got stuck more than once: the route tries another way
+            extra = extra + p.fail_cost * _failure_cost(grid, self.failures, p.fail_radius)
         way = plan(grid, (x, y), (float(target[0]), float(target[1])), p.route_clearance,
                    extra=extra, comfort=p.route_comfort,
                    squeeze_cost=p.route_squeeze_cost)  # fmt: skip
@@ -193,6 +204,24 @@ class Router:
         sensor = self.route if self.route is not None else self.trail
         bearing, dist, _ = sensor.read(st.x, st.y, st.yaw)
         return bearing, dist
+
+
+def _failure_cost(grid: Any, failures: list[tuple[float, float]], radius: float) -> np.ndarray:
+    """Per cell of the grid: the sum over the failures (world (x, y), in order) that lie
+    within radius [m] of an earlier one of 1 - distance / radius, clipped at 0. A first
+    failure at a place adds nothing: its contact, marked critical, is what the route goes
+    round; the same place again means that was not enough."""
+    ny, nx = grid.critical.shape
+    cx = grid.x0 + (np.arange(nx) + 0.5) * grid.resolution
+    cy = grid.y0 + (np.arange(ny) + 0.5) * grid.resolution
+    out = np.zeros((ny, nx))
+    f = np.asarray(failures, dtype=float).reshape(-1, 2)
+    for i in range(1, len(f)):
+        fx, fy = f[i]
+        if np.min(np.hypot(f[:i, 0] - fx, f[:i, 1] - fy)) > radius:
+            continue
+        out += np.clip(1.0 - np.hypot(cx[None, :] - fx, cy[:, None] - fy) / radius, 0.0, 1.0)
+    return out
 
 
 def _near_cells(grid: Any, way: np.ndarray) -> np.ndarray:
@@ -307,7 +336,11 @@ def drive(
                          vehicle.curvature(), t, vehicle.crab(), routed, border,
                          track.local(st.x, st.y, st.yaw),
                          None if swept is None else swept.local(st.x, st.y, st.yaw))  # fmt: skip
+        backs = network.back.backoffs
         decision = network.step(per)
+        if router is not None and network.back.backoffs > backs:
+            front = cfg.vehicle.front_x
+            router.note_failure(st.x + front * math.cos(st.yaw), st.y + front * math.sin(st.yaw))
         ts.append(t), xy.append((st.x, st.y)), yaws.append(st.yaw), speeds.append(st.u)
         res.mode.append(decision.mode)
         if decision.mark is not None and np.all(np.isfinite(decision.mark)):

@@ -115,6 +115,12 @@ class ControlParams:
     # [per m] less on the cells of the route taken (and beside it): two ways of about the same
     # cost round an obstacle took turns each replan, the robot stopping and backing off between
     route_keep: float = 0.5
+    # [per m] more on the cells within fail_radius [m] of where a back-off began (the robot's
+    # front then), falling linearly to 0 at the edge, for each back-off there after the first
+    # (``loop.Router.note_failure``): the route took the robot back to the same stuck place,
+    # where the mark alone did not say the way was closed (a gap the turn could not make)
+    fail_cost: float = 8.0
+    fail_radius: float = 1.5
     # the operating area's border (the simulator's terrain) as a virtual critical wall the
     # behaviours read (``behaviours.fence_points``): evasions and back-offs drove robots off
     # the terrain, the baselines' most of all; False: only the route keeps inside
