@@ -184,7 +184,7 @@ class Router:
             # hysteresis: the way already taken costs less, so two ways of about the same cost
             # round an obstacle do not take turns (the robot stopped and backed off between them)
             extra = extra - p.route_keep * _near_cells(grid, self.route.w)
-        if self.failures and p.fail_cost > 0.0:
+        if self.failures and p.fail_cost > 0.0 and p.fail_radius > 0.0:
             # where the robot got stuck more than once: the route tries another way
             extra = extra + p.fail_cost * _failure_cost(grid, self.failures, p.fail_radius)
         way = plan(grid, (x, y), (float(target[0]), float(target[1])), p.route_clearance,
@@ -207,10 +207,11 @@ class Router:
 
 
 def _failure_cost(grid: Any, failures: list[tuple[float, float]], radius: float) -> np.ndarray:
-    """Per cell of the grid: the sum over the failures (world (x, y), in order) that lie
-    within radius [m] of an earlier one of 1 - distance / radius, clipped at 0. A first
-    failure at a place adds nothing: its contact, marked critical, is what the route goes
-    round; the same place again means that was not enough."""
+    """Per cell of the grid: the sum of max(0, 1 - d / radius) over the failures (world
+    (x, y), in the order they happened) that lie within radius [m] of an earlier one, d the
+    distance of the cell's centre to that failure. A first failure at a place adds nothing:
+    its contact, marked critical, is what the route goes round; the same place again means
+    that was not enough."""
     ny, nx = grid.critical.shape
     cx = grid.x0 + (np.arange(nx) + 0.5) * grid.resolution
     cy = grid.y0 + (np.arange(ny) + 0.5) * grid.resolution
