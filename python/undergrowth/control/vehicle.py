@@ -93,7 +93,8 @@ class ControlParams:
     # the turn-around (behaviours.TurnAround): the path's look-ahead point more than
     # turn_behind_deg off the heading, the tightest forward turn towards it blocked within
     # turn_blocked [m], at most turn_max_speed [m/s]: reverse on the tightest turn the other way
-    # until the point lies within turn_done_deg, or turn_reverse [m] are reversed
+    # until the point lies within turn_done_deg with that forward turn free for turn_blocked,
+    # or turn_reverse [m] are reversed
     turn_behind_deg: float = 120.0
     turn_blocked: float = 1.5
     turn_max_speed: float = 1.2
