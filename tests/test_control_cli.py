@@ -24,6 +24,13 @@ def test_sim_eval_runs_two_tiny_courses_and_writes_valid_json(tmp_path):
         assert s["courses"] == 2 and 0.0 <= s["success_rate"] <= 1.0, name
     for c in rep["courses"]:
         assert c["time_s"] <= 2.0 and c["ended"] in ("timeout", "reached", "stalled")
+        # the same course has the same passage for every system; the easy courses are wide
+        assert 0.7 < c["passage_tactile_m"] <= c["passage_m"] <= 3.0
+    for seed in (1000, 1001):
+        assert len({c["passage_m"] for c in rep["courses"] if c["course_seed"] == seed}) == 1
+    for s in rep["summary"].values():
+        assert s["narrowest_passage_m"] == min(c["passage_m"] for c in rep["courses"])
+    assert "narrowest passage" in r.output
 
 
 def test_sim_eval_rejects_unknown_systems_and_sensors(tmp_path):

@@ -279,3 +279,69 @@ def test_the_wavefront_names_bad_input():
         _core.relax_wavefront(np.full((3, 4), -np.inf), np.ones((3, 4)))
     with pytest.raises(ValueError, match="limit: must be a number or"):
         _core.relax_wavefront(d, np.ones((3, 4)), np.nan)
+
+
+def test_the_widest_passage_through_a_gap_is_half_the_gap():
+    from undergrowth.control.planner import widest_passage
+
+    res = 0.1
+    blocked = np.zeros((101, 101), bool)  # y = row * 0.1, x = column * 0.1
+    blocked[:40, 50] = True  # a wall at x = 5 with a gap of cells 40..59 (rows)
+    blocked[60:, 50] = True
+    got = widest_passage(blocked, res, (50, 5), (50, 95))
+    # the gap's middle row is 1.0 m (10 cells) from both ends of the wall
+    assert got == pytest.approx(1.0, abs=1e-6)
+    narrower = blocked.copy()
+    narrower[40:45, 50] = True  # the gap shrinks from below: 15 cells, a row 0.7-0.8 m off
+    assert 0.7 <= widest_passage(narrower, res, (50, 5), (50, 95)) < got
+    closed = blocked.copy()
+    closed[:, 50] = True
+    assert widest_passage(closed, res, (50, 5), (50, 95)) == 0.0
+    open_grid = np.zeros((101, 101), bool)
+    assert widest_passage(open_grid, res, (50, 5), (50, 95), limit=2.0) == pytest.approx(2.0)
+    # a start already close to the wall caps the passage at its own clearance
+    assert widest_passage(blocked, res, (20, 47), (50, 95)) == pytest.approx(0.3, abs=1e-6)
+
+
+def test_the_widest_passage_names_bad_input():
+    from undergrowth.control.planner import widest_passage
+
+    grid = np.zeros((10, 10), bool)
+    with pytest.raises(ValueError, match="outside the grid"):
+        widest_passage(grid, 0.1, (0, 0), (10, 3))
+    with pytest.raises(ValueError, match="resolution"):
+        widest_passage(grid, 0.0, (0, 0), (5, 5))
+    with pytest.raises(ValueError, match="2-D"):
+        widest_passage(np.zeros(5, bool), 0.1, (0, 0), (1, 1))
+
+
+def _ditch_world(gap: float, log: bool = False):
+    from undergrowth import sim
+
+    # a ditch across the world at x = 10 but for a gap of `gap` [m] (its ends) about y = 0
+    spec = {
+        "name": "ditch_gap", "extent": [-5, 25, -10, 10],
+        "features": [
+            {"type": "ditch", "points": [[10, -11], [10, -0.5 * gap]], "width": 1.0, "depth": 1.0},
+            {"type": "ditch", "points": [[10, 0.5 * gap], [10, 11]], "width": 1.0, "depth": 1.0},
+        ],
+        "objects": [{"type": "log", "start": [15, -10], "end": [15, 10], "radius": 0.2}]
+        if log else [],
+        "start": {"position": [0, 0], "yaw_deg": 0}, "goal": [20, 0],
+    }  # fmt: skip
+    return sim.load_scenario(spec)
+
+
+def test_a_course_passage_is_measured_on_the_truth_map():
+    from undergrowth.control.evaluate import course_passage
+
+    wide, narrow = course_passage(_ditch_world(4.0)), course_passage(_ditch_world(1.0))
+    # the way between the ditch's ends: half the gap less the ends' rounding (half the width)
+    assert wide["passage_m"] == pytest.approx(0.5 * (4.0 - 1.0), abs=0.1)
+    assert narrow["passage_m"] < 0.7 < wide["passage_m"]  # RAVON's half width: 0.7 m
+    assert wide["passage_tactile_m"] == wide["passage_m"]  # nothing tactile on the way
+    # a log across the whole world is tactile, not critical: it closes only the second
+    logged = course_passage(_ditch_world(4.0, log=True))
+    assert logged["passage_m"] == wide["passage_m"] and logged["passage_tactile_m"] == 0.0
+    closed = course_passage(_ditch_world(0.0))
+    assert closed["passage_m"] == 0.0

@@ -456,6 +456,13 @@ def sim_eval_command(
                       str(r["stalled"]), str(r["mean_time_s"]), str(r["mean_speed_mps"]),
                       str(r["tactile_contacts"]), str(r["back_offs"]))  # fmt: skip
     console.print(table)
+    rows = rep["courses"]
+    if rows:
+        narrow = min(rows, key=lambda r: r["passage_m"])
+        console.print(f"narrowest passage (truth map, start to goal): {narrow['passage_m']} m "
+                      f"from critical cells (course {narrow['course_seed']}), "
+                      f"{min(r['passage_tactile_m'] for r in rows)} m from tactile ones too; "
+                      "half the robot's width is needed")  # fmt: skip
     if json_out is not None:
         atomic_write_text(json_out, json.dumps(rep, indent=2) + "\n")
         partial.unlink(missing_ok=True)

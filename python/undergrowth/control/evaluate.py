@@ -8,6 +8,12 @@ difficulty=d_i)`` with d_i spread evenly over [0.1, 0.9] (mixed difficulty); whe
 ``random_spec`` makes an invalid world (an object off the terrain) the course takes seed +
 100000 instead, the same for every system. A course is a success when the robot reaches the
 goal (40 m along a trail) with no collision.
+
+Each course's row also says how wide its way is (``course_passage``, on the simulator's truth
+map): ``passage_m``, the largest clearance from every critical cell that some path from start
+to goal keeps, and ``passage_tactile_m``, the same from tactile cells too (what the bumper
+would have to test). A course whose ``passage_m`` is below half the robot's width cannot be
+driven without a collision; the summary gives the narrowest of each system's courses.
 """
 
 from __future__ import annotations
@@ -24,6 +30,7 @@ from undergrowth.parallel import map_tasks
 
 __all__ = [
     "control_params",
+    "course_passage",
     "courses_of",
     "map_course",
     "map_eval",
@@ -79,6 +86,32 @@ def _course_world(seed: int, difficulty: float) -> tuple[Any, int]:
     raise ValueError(f"course seed {seed}: no valid random world in 5 tries")
 
 
+def course_passage(world: Any, resolution: float = 0.1, limit: float = 3.0) -> dict[str, float]:
+    """How wide a world's way from start to goal is on its truth map (``planner.widest_passage``
+    at resolution [m], capped at limit [m]): {"passage_m": from the critical cells,
+    "passage_tactile_m": from the critical and the tactile cells}. Length and turns are
+    ignored: a passage at least half the robot's width is needed, not enough."""
+    from undergrowth import CRITICAL_OBSTACLES, Obstacle
+    from undergrowth.control.planner import widest_passage
+
+    truth = world.truth_map(resolution=resolution)
+    obstacle = truth.layers["obstacle"]
+    critical = np.isin(obstacle, [int(o) for o in CRITICAL_OBSTACLES])
+    tactile = critical | (obstacle == int(Obstacle.TACTILE))
+    start = world.start[:2, 3]
+    goal = world.goal if world.goal is not None else world.path[-1]
+    cells = []
+    for name, (x, y) in (("start", start), ("goal", goal)):
+        row, col = truth.index(np.array([float(x)]), np.array([float(y)]))
+        if row[0] < 0:
+            raise ValueError(f"passage: the {name} ({x:.2f}, {y:.2f}) lies outside the terrain")
+        cells.append((int(row[0]), int(col[0])))
+    return {
+        "passage_m": round(widest_passage(critical, resolution, *cells, limit=limit), 2),
+        "passage_tactile_m": round(widest_passage(tactile, resolution, *cells, limit=limit), 2),
+    }
+
+
 def run_course(task: tuple) -> dict[str, Any]:
     """One drive: (system, scenario seed, difficulty, sensor, max_time[, params overrides])
     -> its summary."""
@@ -90,6 +123,7 @@ def run_course(task: tuple) -> dict[str, Any]:
     res = drive(world, sensor=sensor, max_time=max_time, system=system, seed=used, params=params)
     out = res.summary()
     out.update({"course_seed": seed, "world_seed": used, "difficulty": difficulty})
+    out.update(course_passage(world))
     return out
 
 
@@ -119,7 +153,8 @@ def _streamed(tasks: list, workers: int, on_result: Callable) -> list[dict[str, 
 
 def summarise(rows: list[dict[str, Any]]) -> dict[str, dict[str, Any]]:
     """Per system: courses, success rate, reached rate, collisions (total and courses with
-    one), stalls, mean time and mean speed over the courses reached."""
+    one), stalls, mean time and mean speed over the courses reached, and the narrowest
+    passage of its courses (``course_passage``)."""
     out = {}
     for system in dict.fromkeys(r["system"] for r in rows):
         mine = [r for r in rows if r["system"] == system]
@@ -140,6 +175,9 @@ def summarise(rows: list[dict[str, Any]]) -> dict[str, dict[str, Any]]:
             "tactile_contacts": int(sum(r["tactile_contacts"] for r in mine)),
             "back_offs": int(sum(r["back_offs"] for r in mine)),
         }
+        if all("passage_m" in r for r in mine):  # rows of older runs lack it
+            out[system]["narrowest_passage_m"] = min(r["passage_m"] for r in mine)
+            out[system]["narrowest_passage_tactile_m"] = min(r["passage_tactile_m"] for r in mine)
     return out
 
 

@@ -8,8 +8,9 @@ memory holds (``ug.Pipeline``'s map for ours), and the path sensor the behaviour
 that route instead of the bare trail. The behaviours still read only the virtual sensors and
 the path sensor; the planner never sees the world.
 
-The same planner checks that a random course can be driven at all (over the simulator's truth
-map), so ``sim-eval`` does not score systems on courses no one could finish.
+The same wavefront measures how wide a course's way is (``widest_passage`` over the
+simulator's truth map, ``evaluate.course_passage``): ``sim-eval`` reports it per course, so a
+failure on a course no one could drive is told from a failure of the system.
 
 Planning (numpy and the C++ core, no dependency): cells are blocked within ``clearance``
 [m] of a critical cell (the robot's half width and a margin: the robot's centre line may not
@@ -31,7 +32,7 @@ import numpy as np
 
 from undergrowth import _core
 
-__all__ = ["Grid", "distance_cells", "distance_to_polyline", "plan"]
+__all__ = ["Grid", "distance_cells", "distance_to_polyline", "plan", "widest_passage"]
 
 _SQ2 = math.sqrt(2.0)
 _STEPS = [(-1, -1, _SQ2), (-1, 0, 1.0), (-1, 1, _SQ2), (0, -1, 1.0),
@@ -169,6 +170,48 @@ def plan(
         cells.append(nxt)
     cells.reverse()
     return grid.center(np.array(cells))
+
+
+def widest_passage(
+    blocked: np.ndarray, resolution: float, start: tuple[int, int], goal: tuple[int, int],
+    limit: float = 3.0,
+) -> float:  # fmt: skip
+    """[m] the largest clearance c (at most limit) for which a path of 8-neighbour cells runs
+    from start to goal (row, column) with every cell's centre at least c from the centre of
+    the nearest blocked cell (chamfer distance, ``distance_cells``): the half width of the
+    widest body that could pass, ignoring its length and turns (an upper bound of what a
+    vehicle can drive). 0.0 where no path avoids the blocked cells at all; cells outside the
+    grid are out of bounds, not blocked."""
+    blocked = np.asarray(blocked, dtype=bool)
+    if blocked.ndim != 2 or blocked.size == 0:
+        raise ValueError(f"passage: need a non-empty 2-D grid, got shape {blocked.shape}")
+    if not (resolution > 0.0 and math.isfinite(resolution)):
+        raise ValueError(f"passage: resolution must be > 0, got {resolution}")
+    ny, nx = blocked.shape
+    for name, (r, c) in (("start", start), ("goal", goal)):
+        if not (0 <= r < ny and 0 <= c < nx):
+            raise ValueError(f"passage: {name} cell {(r, c)} outside the grid {blocked.shape}")
+    cap = int(math.ceil(limit / resolution)) + 1
+    dist = distance_cells(blocked, cap) * resolution
+    start, goal = (int(start[0]), int(start[1])), (int(goal[0]), int(goal[1]))
+
+    def passes(c: float) -> bool:  # one wavefront over the cells at least c from blocked ones
+        ok = dist >= c - 1e-9
+        if not (ok[start] and ok[goal]):
+            return False
+        return bool(
+            np.isfinite(_relax(_seed(blocked.shape, start), np.where(ok, 1.0, np.inf))[goal])
+        )
+
+    # the answer is one of the distances the grid holds: bisect over them (exact)
+    values = np.unique(np.minimum(dist[dist > 0.0], limit))
+    if len(values) == 0 or not passes(float(values[0])):
+        return 0.0
+    lo, hi = 0, len(values) - 1  # passes(values[lo]) holds
+    while lo < hi:
+        mid = (lo + hi + 1) // 2
+        lo, hi = (mid, hi) if passes(float(values[mid])) else (lo, mid - 1)
+    return float(values[lo])
 
 
 def distance_to_polyline(grid: Grid, polyline: np.ndarray) -> np.ndarray:
