@@ -40,6 +40,7 @@ __all__ = [
 ]
 
 _RETRY = 100000  # a course whose random world is invalid takes seed + _RETRY (then again)
+_PASSAGES: dict[tuple[int, float], dict[str, float]] = {}  # course_passage by world (run_course)
 
 log = logging.getLogger("undergrowth.control")
 
@@ -123,7 +124,10 @@ def run_course(task: tuple) -> dict[str, Any]:
     res = drive(world, sensor=sensor, max_time=max_time, system=system, seed=used, params=params)
     out = res.summary()
     out.update({"course_seed": seed, "world_seed": used, "difficulty": difficulty})
-    out.update(course_passage(world))
+    key = (used, difficulty)  # the world's seed and difficulty make it
+    if key not in _PASSAGES:  # the same for every system: once per course and process
+        _PASSAGES[key] = course_passage(world)
+    out.update(_PASSAGES[key])
     return out
 
 
