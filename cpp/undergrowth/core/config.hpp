@@ -310,6 +310,7 @@ struct MapParams {
     double scan_weight = 20.0;      ///< [beams] weight of the scan's verdict against voxels.
     double permeable_share = 0.3;   ///< voxel pass share at which a structure is fully flexible.
     double critical_share = 0.1;    ///< share of critical returns a ground-contact part needs.
+    int critical_votes = 2;         ///< critical returns a ground-contact part needs, at least.
     int branch_votes = 5;           ///< critical returns that make a thin overhang a branch.
     double branch_share = 0.8;      ///< share of its returns critical, for such a branch.
     double branch_thickness = 0.2;  ///< [m] at most this from its bottom to its top.
@@ -366,6 +367,16 @@ struct MapParams {
               "above it is a bush; a trunk's field is mostly trunk returns. 0: any critical "
               "return makes the part critical (the union of all evidence)",
               0.0, 1.0));
+        f(p.critical_votes,
+          Between("critical_votes", "returns",
+                  "returns judged critical by their scans, summed over all scans, that an "
+                  "INSURMOUNTABLE or STEP ground-contact part needs to read as critical; with "
+                  "fewer it reads as a structure to test (TACTILE or VEGETATION). One return in "
+                  "grass that a scan calls a rise or chains to a canopy is no wall: on the "
+                  "simulator's courses 2 took the false STEP field-seconds near the trail from "
+                  "863 to 359 and found as many truth-critical cells. 1: any critical return "
+                  "counts (what the bumper marked stays critical either way; holes need none)",
+                  1.0, 65535.0));
         f(p.branch_votes,
           Between("branch_votes", "returns",
                   "an overhang part over vegetation or a structure to test reads as resting on "

@@ -19,10 +19,13 @@
 // than map.critical_share were judged critical by their scans, reads as TACTILE (and then
 // flexible or solid by the rule above). A part's type is the most severe seen, and one scan in
 // twenty that chains a bush to the canopy above it (the tree rule) would otherwise make it
-// critical for good. A trunk's field holds mostly trunk returns. STEP parts are exempt from
-// this share (a ledge's face gives few returns against the grass on it); instead a STEP part
-// reads as TACTILE where the ground around it, as the map knows it, does not step
-// (LevelAround): a grass front or a rock's face that a scan from afar called a rise. Obstacles
+// critical for good. A trunk's field holds mostly trunk returns. An INSURMOUNTABLE or STEP
+// ground-contact part also needs map.critical_votes critical returns in all (2 by default):
+// in grass, one return that a scan called a rise or chained to a canopy made a field critical
+// for good. NEGATIVE parts are exempt: a ditch's rim seen once is often all there is of it. STEP
+// parts are exempt from the share (a ledge's face gives few returns against the grass on it);
+// instead a STEP part reads as TACTILE where the ground around it, as the map knows it, does not
+// step (LevelAround): a grass front or a rock's face that a scan from afar called a rise. Obstacles
 // the bumper found (MarkCritical) stay critical.
 //
 // A ground-contact part (vegetation, or TACTILE after the rules above) that lies wholly above
@@ -155,6 +158,15 @@ Obstacle GridMap::EffectiveType(Index idx, int slot, float* vegetation, float* p
         type == Obstacle::kInsurmountable &&
         static_cast<double>(part.critical) <
             config_.map.critical_share * static_cast<double>(part.hits)) {
+        type = Obstacle::kTactile;
+    }
+    // A ground-contact part with fewer critical returns than map.critical_votes, all scans
+    // together, is structure to test as well: one return in grass called a rise or chained to
+    // the canopy is no wall, and a trunk or a ledge gives many. (Holes are exempt: a ditch's
+    // rim and far wall seen once are often all there is to see of it; see the README.)
+    if (slot == static_cast<int>(Slot::kSolid) && !part.marked &&
+        (type == Obstacle::kInsurmountable || type == Obstacle::kStep) &&
+        part.critical < config_.map.critical_votes) {
         type = Obstacle::kTactile;
     }
     // A STEP over ground that does not step (a grass front or a rock's face seen from afar, the

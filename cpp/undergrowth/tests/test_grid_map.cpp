@@ -58,7 +58,9 @@ TEST(GridMap, ScrollKeepsWhatStaysInsideAndWrapsModulo) {
     GridMap m{Config()};
     m.Recentre(0.0, 0.0);
     FrameBuilder f;
-    f.Ground(5.1, 5.1, 0.25).Object(5.3, 5.1, 1.0, Obstacle::kInsurmountable, 1);
+    f.Ground(5.1, 5.1, 0.25)
+        .Object(5.3, 5.1, 1.0, Obstacle::kInsurmountable, 1)
+        .Object(5.3, 5.1, 1.5, Obstacle::kInsurmountable, 1);
     m.Insert(f.Frame());
     // Drive 60 m east in 1 m steps and back: the storage offset wraps around more than once.
     for (int k = 1; k <= 12; ++k) m.Recentre(1.0 * k, 0.0);
@@ -221,7 +223,9 @@ GridMap MapWithStep(Height z, Seen seen, double slope = 0.0) {
             f.slope.back() = static_cast<float>(slope);
         }
     }
-    f.Object(3.1, 0.1, 0.4, Obstacle::kStep, 0, z(3.1, 0.1));
+    // Two returns on its face: one critical return alone is no wall (map.critical_votes).
+    f.Object(3.1, 0.1, 0.4, Obstacle::kStep, 0, z(3.1, 0.1))
+        .Object(3.1, 0.1, 0.3, Obstacle::kStep, 0, z(3.1, 0.1));
     m.Insert(f.Frame());
     return m;
 }
@@ -498,6 +502,50 @@ TEST(GridMapGrouping, ContactStructureAboveTheRobotIsOverhead) {
     EXPECT_TRUE(IsCritical(SummaryAt(m, 3.1, 2.1).type));
 }
 
+TEST(GridMapGrouping, OneCriticalReturnIsNoWall) {
+    // A grass field that one scan's single return called a rise (STEP) and another field
+    // whose single return a scan chained to a canopy (INSURMOUNTABLE), each with the grass
+    // around it as structure to test: with map.critical_votes 2 both read as TACTILE; a second
+    // critical return, from another scan, makes them critical; with 1 the first one did. A
+    // hole's rim needs no second return: a ditch seen once may show no more of itself.
+    auto drive = [](int votes, int scans) {
+        Config c;
+        c.map.critical_votes = votes;
+        GridMap m{c};
+        m.Recentre(0.5, 0.5);
+        for (int k = 0; k < scans; ++k) {
+            FrameBuilder f;
+            f.stamp = k;
+            f.Ground(2.1, 2.1).Ground(3.1, 2.1);
+            f.Object(2.1, 2.1, 0.4, Obstacle::kStep, 0)
+                .Object(2.12, 2.1, 0.3, Obstacle::kTactile, 0);
+            f.Object(3.1, 2.1, 0.6, Obstacle::kInsurmountable, 1)
+                .Object(3.12, 2.1, 0.5, Obstacle::kTactile, 1);
+            f.Ground(4.1, 2.1).Add(4.1, 2.1, 0.0, PointClass::kGround, Obstacle::kNegative, 2, 0.0);
+            m.Insert(f.Frame());
+        }
+        return m;
+    };
+    const GridMap once = drive(Config().map.critical_votes, 1);
+    EXPECT_EQ(Config().map.critical_votes, 2);
+    EXPECT_EQ(PartAt(once, 2.1, 2.1, Slot::kSolid).type, Obstacle::kStep);  // as stored
+    EXPECT_EQ(PartAt(once, 2.1, 2.1, Slot::kSolid).critical, 1);
+    EXPECT_EQ(SummaryAt(once, 2.1, 2.1).type, Obstacle::kTactile);
+    EXPECT_EQ(SummaryAt(once, 3.1, 2.1).type, Obstacle::kTactile);
+    EXPECT_LT(SummaryAt(once, 3.1, 2.1).rating, 1.0F);
+    EXPECT_EQ(SummaryAt(once, 4.1, 2.1).type, Obstacle::kNegative);
+    const GridMap twice = drive(Config().map.critical_votes, 2);
+    EXPECT_EQ(SummaryAt(twice, 2.1, 2.1).type, Obstacle::kStep);
+    EXPECT_EQ(SummaryAt(twice, 3.1, 2.1).type, Obstacle::kInsurmountable);
+    const GridMap any = drive(1, 1);
+    EXPECT_EQ(SummaryAt(any, 2.1, 2.1).type, Obstacle::kStep);
+    EXPECT_EQ(SummaryAt(any, 3.1, 2.1).type, Obstacle::kInsurmountable);
+    // What the bumper marked needs no votes.
+    GridMap marked = drive(Config().map.critical_votes, 1);
+    ASSERT_GT(marked.MarkCritical(3.1, 2.1, 0.05), 0);
+    EXPECT_EQ(SummaryAt(marked, 3.1, 2.1).type, Obstacle::kInsurmountable);
+}
+
 TEST(GridMapGrouping, WhatTheBumperFoundStaysCriticalWhateverTheScansSay) {
     GridMap m{Config()};
     m.Recentre(0.5, 0.5);
@@ -577,7 +625,9 @@ TEST(GridMapLayers, UnknownIsNanAndOccupancyFollowsRos) {
     GridMap m{Config()};
     m.Recentre(0.5, 0.5);
     FrameBuilder f;
-    f.Ground(1.1, 1.1).Object(2.1, 1.1, 1.0, Obstacle::kInsurmountable, 0);
+    f.Ground(1.1, 1.1)
+        .Object(2.1, 1.1, 1.0, Obstacle::kInsurmountable, 0)
+        .Object(2.1, 1.1, 1.5, Obstacle::kInsurmountable, 0);
     m.Insert(f.Frame());
     const auto rating = LayerOf(m, "rating");
     const auto known = LayerOf(m, "known");

@@ -52,9 +52,10 @@ TEST(SectorMap, PolarDistancesOnHandPlacedObstacles) {
     memory::GridMap map{Config()};
     map.Recentre(0.0, 0.0);
     FrameBuilder f;
-    f.Object(5.45, 0.05, 1.0, Obstacle::kInsurmountable, 0)   // straight ahead, 5 m from bumper
-        .Object(0.45, 3.05, 0.5, Obstacle::kTactile, 1)       // to the left, beside the bumper
-        .Object(3.45, -3.05, 0.4, Obstacle::kVegetation, 2);  // 45 degrees to the right
+    f.Object(5.45, 0.05, 1.0, Obstacle::kInsurmountable, 0)     // straight ahead, 5 m from bumper
+        .Object(5.45, 0.05, 1.5, Obstacle::kInsurmountable, 0)  // (a trunk gives many returns)
+        .Object(0.45, 3.05, 0.5, Obstacle::kTactile, 1)         // to the left, beside the bumper
+        .Object(3.45, -3.05, 0.4, Obstacle::kVegetation, 2);    // 45 degrees to the right
     map.Insert(f.Frame());
     const auto maps = Fill(map, Pose{}, DefaultRegions(Config()));
     const SectorMap& all = Find(maps, "front");
@@ -81,8 +82,11 @@ TEST(SectorMap, CartesianLanesAndSides) {
     FrameBuilder f;
     f.Object(4.45, 0.05, 1.0, Obstacle::kTactile, 0)            // middle lane
         .Object(2.45, 1.95, 1.0, Obstacle::kInsurmountable, 1)  // left outer lane (y in [1.5, 2.1))
+        .Object(2.45, 1.95, 1.5, Obstacle::kInsurmountable, 1)
         .Object(-1.0, 2.05, 1.0, Obstacle::kInsurmountable, 2)  // beside the vehicle, left
-        .Object(-3.0, 0.05, 1.0, Obstacle::kNegative, 3);       // behind
+        .Object(-1.0, 2.05, 1.5, Obstacle::kInsurmountable, 2)
+        .Object(-3.0, 0.05, 1.0, Obstacle::kNegative, 3)  // behind
+        .Object(-3.0, 0.05, 0.9, Obstacle::kNegative, 3);
     map.Insert(f.Frame());
     const auto maps = Fill(map, Pose{}, DefaultRegions(Config()));
     const SectorMap& lanes = Find(maps, "lanes");
@@ -104,7 +108,8 @@ TEST(SectorMap, RegionsTurnWithTheVehicle) {
     memory::GridMap map{Config()};
     map.Recentre(0.0, 0.0);
     FrameBuilder f;
-    f.Object(0.05, 5.45, 1.0, Obstacle::kInsurmountable, 0);  // north of the vehicle
+    f.Object(0.05, 5.45, 1.0, Obstacle::kInsurmountable, 0)  // north of the vehicle
+        .Object(0.05, 5.45, 1.5, Obstacle::kInsurmountable, 0);
     map.Insert(f.Frame());
     const Pose facing_north = Pose::FromXyzRpy(0.0, 0.0, 0.0, 0.0, 0.0, kPi / 2);
     const auto maps = Fill(map, facing_north, DefaultRegions(Config()));
