@@ -154,6 +154,38 @@ def test_the_route_keeps_its_side_of_an_obstacle_when_both_sides_cost_about_the_
         assert side(router) == expect  # kept (hysteresis), or flipped without it
 
 
+def test_the_route_pays_for_leaving_behind_the_robot():
+    """A wall across the trail, 1.5 m ahead of the robot's track, with a way round each end.
+    The robot stands a little north of the trail but drives south along the wall: the northern
+    way is shorter on the grid, the southern one needs no turning round. With route_turn_cost
+    the route goes on the way the robot faces; without it, it turns back north."""
+    from undergrowth.control.loop import PathSensor, Router, _behind_cells
+    from undergrowth.control.planner import Grid
+    from undergrowth.control.vehicle import ControlParams
+
+    world = _Cells(np.array([(5.0, y) for y in np.linspace(-3.0, 3.0, 61)]))
+
+    def end_passed(cost, y0, yaw):
+        trail = PathSensor(np.array([(0.0, 0.0), (40.0, 0.0)]), 3.0)
+        router = Router(ControlParams(route_keep=0.0, route_turn_cost=cost), trail)
+        router.replan(world, 3.5, y0, yaw)
+        way = router.route.w
+        return np.sign(way[np.argmin(np.abs(way[:, 0] - 5.0))][1])
+
+    south = -math.pi / 2
+    for y0 in (0.3, 0.6, 1.0, 1.5):
+        assert end_passed(0.0, y0, south) == 1.0  # the shorter way, behind the robot
+        assert end_passed(3.0, y0, south) == -1.0  # on the way it faces
+        assert end_passed(3.0, y0, None) == 1.0  # no heading, no cost
+        assert end_passed(3.0, y0, math.pi / 2) == 1.0  # facing north: north it is
+    # the weight: 0 ahead, 1/2 beside, 1 behind, nothing beyond the radius
+    grid = Grid.from_points(np.zeros((0, 2)), (0.0, 0.0), 5.0)
+    w = _behind_cells(grid, 0.1, 0.1, 0.0, 2.0)
+    for (x, y), expect in (((1.1, 0.1), 0.0), ((0.1, 1.1), 0.5), ((-0.9, 0.1), 1.0),
+                           ((-2.5, 0.1), 0.0), ((0.1, -1.9), 0.5)):  # fmt: skip
+        assert w[grid.cell(x, y)] == pytest.approx(expect, abs=0.02)
+
+
 def test_a_place_the_robot_backed_off_from_twice_moves_the_route_away_from_it():
     """One back-off leaves the route where it was (the contact's mark is the answer); a second
     at the same place makes the route pay for passing it, and it takes another line."""

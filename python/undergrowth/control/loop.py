@@ -170,7 +170,7 @@ class Router:
         self.failures.append((float(x), float(y)))
         self.last = -math.inf
 
-    def replan(self, perception: Any, x: float, y: float) -> None:
+    def replan(self, perception: Any, x: float, y: float, yaw: float | None = None) -> None:
         from undergrowth.control.planner import Grid, distance_to_polyline, plan
 
         p = self.p
@@ -184,6 +184,9 @@ class Router:
             # hysteresis: the way already taken costs less, so two ways of about the same cost
             # round an obstacle do not take turns (the robot stopped and backed off between them)
             extra = extra - p.route_keep * _near_cells(grid, self.route.w)
+        if yaw is not None and p.route_turn_cost > 0.0 and p.route_turn_radius > 0.0:
+            # a way that leaves backwards or sideways asks the vehicle to turn: it pays for it
+            extra = extra + p.route_turn_cost * _behind_cells(grid, x, y, yaw, p.route_turn_radius)
         if self.failures and p.fail_cost > 0.0 and p.fail_radius > 0.0:
             # where the robot got stuck more than once: the route tries another way
             extra = extra + p.fail_cost * _failure_cost(grid, self.failures, p.fail_radius)
@@ -199,7 +202,7 @@ class Router:
 
     def read(self, perception: Any, st: Any, t: float) -> tuple[float, float]:
         if t - self.last >= self.p.replan_period:
-            self.replan(perception, st.x, st.y)
+            self.replan(perception, st.x, st.y, st.yaw)
             self.last = t
         sensor = self.route if self.route is not None else self.trail
         bearing, dist, _ = sensor.read(st.x, st.y, st.yaw)
@@ -223,6 +226,18 @@ def _failure_cost(grid: Any, failures: list[tuple[float, float]], radius: float)
             continue
         out += np.clip(1.0 - np.hypot(cx[None, :] - fx, cy[:, None] - fy) / radius, 0.0, 1.0)
     return out
+
+
+def _behind_cells(grid: Any, x: float, y: float, yaw: float, radius: float) -> np.ndarray:
+    """Per cell of the grid within radius [m] of world (x, y): (1 - cos a) / 2, a the angle
+    between the heading yaw [rad] and the way to the cell's centre (0 ahead, 0.5 beside, 1
+    behind); 0.0 farther away."""
+    ny, nx = grid.critical.shape
+    dx = grid.x0 + (np.arange(nx) + 0.5) * grid.resolution - x
+    dy = grid.y0 + (np.arange(ny) + 0.5) * grid.resolution - y
+    d = np.hypot(dx[None, :], dy[:, None])
+    along = (math.cos(yaw) * dx[None, :] + math.sin(yaw) * dy[:, None]) / np.maximum(d, 1e-9)
+    return np.where(d <= radius, 0.5 * (1.0 - along), 0.0)
 
 
 def _near_cells(grid: Any, way: np.ndarray) -> np.ndarray:

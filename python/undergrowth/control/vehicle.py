@@ -122,6 +122,14 @@ class ControlParams:
     # where the mark alone did not say the way was closed (a gap the turn could not make)
     fail_cost: float = 8.0
     fail_radius: float = 1.5
+    # [per m] more, times (1 - cos a) / 2, on the cells within route_turn_radius [m] of the
+    # robot, a their bearing off its heading (``loop._behind_cells``): the grid route knows no
+    # heading, and where two ways round an obstacle cost about the same it flipped to the one
+    # behind the robot, which the vehicle could reach only by turning round. Off: at 3 the
+    # truth map's drives gained 3 of 100 fresh courses, ours lost 7 (docs/control.md,
+    # nineteenth part)
+    route_turn_cost: float = 0.0
+    route_turn_radius: float = 2.0
     # the operating area's border (the simulator's terrain) as a virtual critical wall the
     # behaviours read (``behaviours.fence_points``): evasions and back-offs drove robots off
     # the terrain, the baselines' most of all; False: only the route keeps inside
