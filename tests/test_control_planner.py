@@ -159,7 +159,7 @@ def test_the_route_pays_for_leaving_behind_the_robot():
     The robot stands a little north of the trail but drives south along the wall: the northern
     way is shorter on the grid, the southern one needs no turning round. With route_turn_cost
     the route goes on the way the robot faces; without it, it turns back north."""
-    from undergrowth.control.loop import PathSensor, Router, _behind_cells
+    from undergrowth.control.loop import PathSensor, Router, _turn_weight
     from undergrowth.control.planner import Grid
     from undergrowth.control.vehicle import ControlParams
 
@@ -180,7 +180,7 @@ def test_the_route_pays_for_leaving_behind_the_robot():
         assert end_passed(3.0, y0, math.pi / 2) == 1.0  # facing north: north it is
     # the weight: 0 ahead, 1/2 beside, 1 behind, nothing beyond the radius
     grid = Grid.from_points(np.zeros((0, 2)), (0.0, 0.0), 5.0)
-    w = _behind_cells(grid, 0.1, 0.1, 0.0, 2.0)
+    w = _turn_weight(grid, 0.1, 0.1, 0.0, 2.0)
     for (x, y), expect in (((1.1, 0.1), 0.0), ((0.1, 1.1), 0.5), ((-0.9, 0.1), 1.0),
                            ((-2.5, 0.1), 0.0), ((0.1, -1.9), 0.5)):  # fmt: skip
         assert w[grid.cell(x, y)] == pytest.approx(expect, abs=0.02)

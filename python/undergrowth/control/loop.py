@@ -186,7 +186,7 @@ class Router:
             extra = extra - p.route_keep * _near_cells(grid, self.route.w)
         if yaw is not None and p.route_turn_cost > 0.0 and p.route_turn_radius > 0.0:
             # a way that leaves backwards or sideways asks the vehicle to turn: it pays for it
-            extra = extra + p.route_turn_cost * _behind_cells(grid, x, y, yaw, p.route_turn_radius)
+            extra = extra + p.route_turn_cost * _turn_weight(grid, x, y, yaw, p.route_turn_radius)
         if self.failures and p.fail_cost > 0.0 and p.fail_radius > 0.0:
             # where the robot got stuck more than once: the route tries another way
             extra = extra + p.fail_cost * _failure_cost(grid, self.failures, p.fail_radius)
@@ -228,7 +228,7 @@ def _failure_cost(grid: Any, failures: list[tuple[float, float]], radius: float)
     return out
 
 
-def _behind_cells(grid: Any, x: float, y: float, yaw: float, radius: float) -> np.ndarray:
+def _turn_weight(grid: Any, x: float, y: float, yaw: float, radius: float) -> np.ndarray:
     """Per cell of the grid within radius [m] of world (x, y): (1 - cos a) / 2, a the angle
     between the heading yaw [rad] and the way to the cell's centre (0 ahead, 0.5 beside, 1
     behind); 0.0 farther away."""

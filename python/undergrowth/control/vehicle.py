@@ -123,7 +123,7 @@ class ControlParams:
     fail_cost: float = 8.0
     fail_radius: float = 1.5
     # [per m] more, times (1 - cos a) / 2, on the cells within route_turn_radius [m] of the
-    # robot, a their bearing off its heading (``loop._behind_cells``): the grid route knows no
+    # robot, a their bearing off its heading (``loop._turn_weight``): the grid route knows no
     # heading, and where two ways round an obstacle cost about the same it flipped to the one
     # behind the robot, which the vehicle could reach only by turning round. Off: at 3 the
     # truth map's drives gained 3 of 100 fresh courses, ours lost 7 (docs/control.md,
