@@ -215,10 +215,8 @@ def _failure_cost(grid: Any, failures: list[tuple[float, float]], radius: float)
     distance of the cell's centre to that failure. A first failure at a place adds nothing:
     its contact, marked critical, is what the route goes round; the same place again means
     that was not enough."""
-    ny, nx = grid.critical.shape
-    cx = grid.x0 + (np.arange(nx) + 0.5) * grid.resolution
-    cy = grid.y0 + (np.arange(ny) + 0.5) * grid.resolution
-    out = np.zeros((ny, nx))
+    cx, cy = grid.axes()
+    out = np.zeros(grid.critical.shape)
     f = np.asarray(failures, dtype=float).reshape(-1, 2)
     for i in range(1, len(f)):
         fx, fy = f[i]
@@ -232,9 +230,8 @@ def _turn_weight(grid: Any, x: float, y: float, yaw: float, radius: float) -> np
     """Per cell of the grid within radius [m] of world (x, y): (1 - cos a) / 2, a the angle
     between the heading yaw [rad] and the way to the cell's centre (0 ahead, 0.5 beside, 1
     behind); 0.0 farther away."""
-    ny, nx = grid.critical.shape
-    dx = grid.x0 + (np.arange(nx) + 0.5) * grid.resolution - x
-    dy = grid.y0 + (np.arange(ny) + 0.5) * grid.resolution - y
+    cx, cy = grid.axes()
+    dx, dy = cx - x, cy - y
     d = np.hypot(dx[None, :], dy[:, None])
     along = (math.cos(yaw) * dx[None, :] + math.sin(yaw) * dy[:, None]) / np.maximum(d, 1e-9)
     return np.where(d <= radius, 0.5 * (1.0 - along), 0.0)

@@ -63,8 +63,7 @@ class Grid:
         tactile = None if tactile_xy is None else empty.mask(tactile_xy)
         critical = empty.mask(xy)
         if fence is not None:
-            cx = x0 + (np.arange(n) + 0.5) * resolution
-            cy = y0 + (np.arange(n) + 0.5) * resolution
+            cx, cy = empty.axes()
             out_x = (cx < fence[0]) | (cx > fence[1])
             out_y = (cy < fence[2]) | (cy > fence[3])
             critical |= out_y[:, None] | out_x[None, :]
@@ -87,6 +86,12 @@ class Grid:
         r = min(max(math.floor((y - self.y0) / self.resolution), 0), ny - 1)
         c = min(max(math.floor((x - self.x0) / self.resolution), 0), nx - 1)
         return r, c
+
+    def axes(self) -> tuple[np.ndarray, np.ndarray]:
+        """World x of the columns' centres (nx,) and y of the rows' centres (ny,)."""
+        ny, nx = self.critical.shape
+        return (self.x0 + (np.arange(nx) + 0.5) * self.resolution,
+                self.y0 + (np.arange(ny) + 0.5) * self.resolution)  # fmt: skip
 
     def center(self, rc: np.ndarray) -> np.ndarray:
         """World (x, y) of cell centres (K, 2) from (row, column) pairs (K, 2)."""
@@ -217,9 +222,7 @@ def widest_passage(
 def distance_to_polyline(grid: Grid, polyline: np.ndarray) -> np.ndarray:
     """[m] distance of every cell centre to a world polyline (K, 2), the grid's shape."""
     ny, nx = grid.critical.shape
-    cx = grid.x0 + (np.arange(nx) + 0.5) * grid.resolution
-    cy = grid.y0 + (np.arange(ny) + 0.5) * grid.resolution
-    px, py = np.meshgrid(cx, cy)
+    px, py = np.meshgrid(*grid.axes())
     best = np.full((ny, nx), np.inf)
     w = np.asarray(polyline, dtype=float).reshape(-1, 2)
     for a, b in zip(w[:-1], w[1:], strict=True):
