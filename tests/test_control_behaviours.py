@@ -689,3 +689,49 @@ def test_no_turn_around_that_would_swing_the_front_into_a_trunk():
     assert Network(V).step(perceive(*wall, path_bearing=behind)).mode == "turn_around"
     d = Network(V).step(perceive(*wall, *trunk, path_bearing=behind))
     assert d.mode != "turn_around"
+
+
+def test_backing_off_never_swings_a_side_into_what_stands_beside_it():
+    """A retrace that turns (the way came round a bend) swings the rear to one side: with a
+    field close beside the rear on that side, the back-off goes straight back instead; with
+    a field behind the rear's other corner too, which backing straight brings beside the
+    body, it ends. Without backoff_sides it retraces. (The control's virtual sensors: rear
+    lanes of 0.2 m, as ``control_config`` makes them.)"""
+    from undergrowth.control.vehicle import control_config
+
+    regions = Pipeline(control_config(CFG, ControlParams())).regions
+
+    def seen(*obstacles, track):
+        a = np.array(obstacles, dtype=float).reshape(-1, 4)
+        maps = fill_sectors(regions, a[:, :2], a[:, 2].astype(np.uint8),
+                            a[:, 3].astype(np.float32), np.eye(4), V)  # fmt: skip
+        return Perception(maps, path_distance=3.0, goal_distance=20.0, track=track)
+
+    th = np.linspace(0.0, 1.2, 25)
+    came = np.column_stack([-4.0 * np.sin(th), 4.0 - 4.0 * np.cos(th)])[::-1]  # bend left
+    back = BackOff(V)
+    back.remaining = 2.5
+    k = back.evaluate(seen(track=came)).u.curvature
+    assert k > 0.1  # retracing the bend: reversing at k > 0 swings the rear left
+    hw, rear = 0.5 * V.width, V.front_x - V.length
+    left_rear = (rear + 0.1, hw + 0.03, 3, 1.0)
+    st = back.evaluate(seen(left_rear, track=came))
+    assert st.a == 1.0 and st.u.curvature == 0.0  # straight back
+    behind_right = (rear - 0.1, -(hw + 0.05), 3, 1.0)
+    assert back.evaluate(seen(left_rear, behind_right, track=came)).a == 0.0
+    off = BackOff(V, ControlParams(backoff_sides=0.0))
+    off.remaining = 2.5
+    assert off.evaluate(seen(left_rear, track=came)).u.curvature == pytest.approx(k)
+
+
+def test_a_back_off_reverses_no_further_than_the_way_the_robot_came():
+    """1.2 m of track behind the robot: the back-off ends after 1.2 m, not backoff_distance;
+    no track at all (at the start): it does not reverse into the ground nobody saw."""
+    net = Network(V)
+    track = np.column_stack([-np.arange(1.2, -0.01, -0.2), np.zeros(7)])  # oldest first
+    net.step(perceive(bumper=_Bumper(True), speed=0.05, t=0.0, track=track))
+    assert net.back.remaining == pytest.approx(1.2, abs=1e-6)
+    net = Network(V)
+    net.step(perceive(bumper=_Bumper(True), speed=0.05, t=0.0, track=np.zeros((0, 2))))
+    d = net.step(perceive(bumper=_Bumper(False), speed=0.0, t=0.1, track=np.zeros((0, 2))))
+    assert net.back.remaining == 0.0 and d.mode != "back_off"

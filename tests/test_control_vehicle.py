@@ -155,8 +155,12 @@ def test_control_config_refines_the_virtual_sensors_over_the_same_regions():
     assert lanes.ny == s.lanes
     polar = control_config(base, ControlParams(sensor_sector_deg=2.5)).sensors
     assert polar.polar_sector_deg == pytest.approx(2.5)
+    # the rear map too: lanes of at most 0.2 m across its width (the body's and 0.5 m a side)
+    assert (base.vehicle.width + 1.0) / s.rear_lanes <= 0.2 + 1e-9 and s.rear_lanes > b.rear_lanes
+    assert {r.name: r for r in Pipeline(fine).regions}["rear"].ny == s.rear_lanes
     kept = control_config(base, ControlParams(sensor_cell=0.0)).sensors
-    assert (kept.lanes, kept.lane_width, kept.side_cells) == (b.lanes, b.lane_width, b.side_cells)
+    assert (kept.lanes, kept.lane_width, kept.side_cells, kept.rear_lanes) == (
+        b.lanes, b.lane_width, b.side_cells, b.rear_lanes)  # fmt: skip
 
 
 def test_from_probe_speed_the_safety_stop_ends_within_the_bumpers_spring_travel():

@@ -366,6 +366,14 @@ def crab_clearance(
     return out if np.ndim(crab) > 0 else float(out[0])
 
 
+def _track_reach(track: np.ndarray) -> float:
+    """[m] along a vehicle-frame track (oldest first) from the robot to its oldest point."""
+    w = np.asarray(track, dtype=float).reshape(-1, 2)
+    if len(w) == 0:
+        return 0.0
+    return float(np.hypot(*w[-1]) + np.sum(np.hypot(*np.diff(w, axis=0).T)))
+
+
 def critical_behind(p: Perception, vehicle: Any, half_width: float, gap: float) -> bool:
     """True if a critical obstacle stands behind the footprint, within half_width [m] of the
     centre line and closer than gap [m] to the rear (backing into it is blocked)."""
@@ -719,7 +727,14 @@ class BackOff(Behaviour):
     """The bumper reports a rigid contact, or a critical obstacle has kept the robot stopped
     for stall_time: back off backoff_distance (unless the rear map is blocked) along the way
     the robot came (``Perception.track``), ask for the contact to be marked critical in the
-    map (``mark``), and make the evasion try the other side next time."""
+    map (``mark``), and make the evasion try the other side next time.
+
+    No further back than the track reaches (backoff_track_only): beyond it lies ground the
+    forward sensor never saw (at the start, a trunk behind the robot). And the body's sides
+    stay clear as it reverses (backoff_sides): where the retrace's turn would swing a side
+    into a critical field (``swept_side_clearance``, the footprint plus squeeze_margin), it
+    backs straight; where that would too, the back-off ends. Backing off, the rear corner had
+    swung over the holes and past the rocks beside it."""
 
     name = "back_off"
 
@@ -733,6 +748,8 @@ class BackOff(Behaviour):
         self._stopped_since: float | None = None
         self._last_t: float | None = None
         self._was_rigid = False
+        self._started = False  # the back-off's first cycle is over (its length capped)
+        self._straight = False  # the retrace would sweep a side into a field: straight back
 
     def observe(self, p: Perception, stopped_by_critical: bool) -> None:
         """Updates the trigger from the bumper and the stall timer (once per cycle)."""
@@ -760,6 +777,7 @@ class BackOff(Behaviour):
             self.backoffs += 1
         self.remaining = self.p.backoff_distance
         self._stopped_since = None
+        self._started = False
         if self.evade is not None:
             self.evade.avoid_side = self.evade.side if self.evade.side != 0 else 1
             self.evade.side = -self.evade.avoid_side
@@ -767,13 +785,31 @@ class BackOff(Behaviour):
     def stimulation(self, p: Perception) -> float:
         if self.remaining <= 0.0:
             return 0.0
+        if not self._started:
+            self._started = True
+            if self.p.backoff_track_only > 0.0 and p.track is not None:
+                self.remaining = min(self.remaining, _track_reach(p.track))
+                if self.remaining <= 0.0:
+                    self.remaining = 0.0
+                    return 0.0
         if critical_behind(p, self.vehicle, 0.5 * self.vehicle.width, 0.3):
             self.remaining = 0.0
             return 0.0
+        self._straight = False
+        if self.p.backoff_sides > 0.0:
+            narrow = 0.5 * self.vehicle.width + self.p.squeeze_margin
+            ks = np.array([self._retrace(p), 0.0])
+            free = swept_side_clearance(p.points(True, self.vehicle)[:, :2], ks, np.zeros(2),
+                                        self.body, narrow, self.vehicle.front_x, 0.3,
+                                        reverse=True)  # fmt: skip
+            if not np.any(free >= 0.2):
+                self.remaining = 0.0
+                return 0.0
+            self._straight = bool(free[0] < 0.2)
         return 1.0
 
     def output(self, p: Perception) -> Command:
-        return Command(-self.p.reverse_speed, self._retrace(p))
+        return Command(-self.p.reverse_speed, 0.0 if self._straight else self._retrace(p))
 
     def _retrace(self, p: Perception) -> float:
         """[1/m] the curvature that backs along the way the robot came: pure pursuit of the

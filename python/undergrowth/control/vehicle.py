@@ -87,6 +87,12 @@ class ControlParams:
     # after a turn swung the rear onto ground the forward sensor had never seen
     retrace_lookahead: float = 1.5
     retrace_max_curvature: float = 0.6
+    # 1: backing off, the body's sides may not sweep into a critical field (the retrace, else
+    # straight back, else the back-off ends; ``swept_side_clearance``); 0: the rear gap only
+    backoff_sides: float = 1.0
+    # 1: a back-off reverses no further than the track (``Perception.track``) reaches: the
+    # ground driven over; 0: backoff_distance whatever
+    backoff_track_only: float = 1.0
     # [m] forward driving remembered as driven over (behaviours.Swept): tactile obstacles in
     # fields the footprint covered are not crept up to again (after a back-off, a loop); 0: off
     swept_length: float = 30.0
@@ -165,6 +171,10 @@ def control_config(config: Config, params: ControlParams) -> Config:
         s.lanes = min(63, lanes + (1 - lanes % 2))  # odd: a lane straight ahead (at most 64)
         s.lane_width = config.sensors.lanes * config.sensors.lane_width / s.lanes
         s.side_cells = min(64, max(1, math.ceil(v.length / params.sensor_cell - 1e-9)))
+        # the rear map spans the width and 0.5 m beyond each side: lanes of sensor_cell too
+        # (its 0.6 m lanes put a hole beside the rear corner 0.15 m further out than it lies,
+        # and backing off swung the corner over it)
+        s.rear_lanes = min(64, max(1, math.ceil((v.width + 1.0) / params.sensor_cell - 1e-9)))
     if params.sensor_sector_deg > 0.0:
         n = max(1, round(s.polar_fov_deg / params.sensor_sector_deg))
         s.polar_sector_deg = s.polar_fov_deg / n
