@@ -123,6 +123,33 @@ def test_the_truth_system_sees_what_no_sensor_sees():
     assert front.distance[k] == pytest.approx(5.0 - 0.3 - 0.4, abs=0.25)  # footprint to bark
 
 
+def test_the_slow_cells_are_the_grass_for_truth_and_ours():
+    """``slow_cells`` (what route_slow_cost charges for): the truth system's are the grass
+    patch's cells and nothing else; ours, after a scan of the patch from its edge, lie in
+    the patch."""
+    from undergrowth import Config, sim
+    from undergrowth.control.perception import make_perception
+
+    world = sim.load_scenario({
+        "name": "grass_patch", "extent": [-5, 20, -8, 8],
+        "objects": [{"type": "grass", "area": {"center": [6.0, 0.0], "radius": 1.5},
+                     "height": 0.5}],
+        "start": {"position": [0, 0], "yaw_deg": 0}, "goal": [15, 0],
+    })  # fmt: skip
+    truth = make_perception("truth", Config(), world)
+    truth.update(None, np.eye(4), np.eye(4), None, 0.0)
+    slow = truth.slow_cells()
+    assert len(slow) > 100 and np.all(np.hypot(slow[:, 0] - 6.0, slow[:, 1]) < 1.6)
+    ours = make_perception("ours", world.config, world)
+    pose = world.vehicle_pose(3.0, 0.0, 0.0)
+    mount = world.sensor_pose(pose)
+    s = sim.sensor("hdl64")
+    scan = world.scan(s, mount, 0.0)
+    ours.update(scan, pose, mount, scan.column, 0.0)
+    mine = ours.slow_cells()
+    assert len(mine) > 5 and np.mean(np.hypot(mine[:, 0] - 6.0, mine[:, 1]) < 1.8) > 0.9
+
+
 class _Cells:
     """A perception for the Router: fixed critical cells, no tactile ones."""
 
@@ -184,6 +211,45 @@ def test_the_route_pays_for_leaving_behind_the_robot():
     for (x, y), expect in (((1.1, 0.1), 0.0), ((0.1, 1.1), 0.5), ((-0.9, 0.1), 1.0),
                            ((-2.5, 0.1), 0.0), ((0.1, -1.9), 0.5)):  # fmt: skip
         assert w[grid.cell(x, y)] == pytest.approx(expect, abs=0.02)
+
+
+class _Grass(_Cells):
+    """A perception for the Router: no critical cells, a patch of grass (slow cells)."""
+
+    def __init__(self, slow):
+        super().__init__(np.zeros((0, 2)))
+        self.slow = np.asarray(slow, dtype=float).reshape(-1, 2)
+
+    def slow_cells(self):
+        return self.slow
+
+
+def test_the_route_goes_round_grass_when_that_is_short_and_through_it_when_not():
+    """A grass patch on the trail 6 m ahead: 4 m long, 3 m wide to the north of the trail's
+    line but 1 m to the south. With route_slow_cost the route goes round its southern edge (a
+    short way round); without it, straight through. A patch 20 m wide both ways is crossed
+    either way: round it is far longer than its extra cost."""
+    from undergrowth.control.loop import PathSensor, Router
+    from undergrowth.control.vehicle import ControlParams
+
+    def cells(x0, x1, y0, y1):
+        g = np.mgrid[x0:x1:0.2, y0:y1:0.2].reshape(2, -1).T
+        return g + 0.1
+
+    def route(slow, cost):
+        trail = PathSensor(np.array([(0.0, 0.0), (40.0, 0.0)]), 3.0)
+        router = Router(ControlParams(route_keep=0.0, route_slow_cost=cost), trail)
+        router.replan(_Grass(slow), 0.0, 0.0, 0.0)
+        w = router.route.w
+        return w[(w[:, 0] > 6.5) & (w[:, 0] < 9.5)]
+
+    narrow = cells(6.0, 10.0, -1.0, 3.0)
+    through = route(narrow, 0.0)
+    assert np.all(np.abs(through[:, 1]) < 0.3)
+    round_it = route(narrow, 1.0)
+    assert np.all(round_it[:, 1] < -1.0)  # south of the patch
+    wide = cells(6.0, 10.0, -10.0, 10.0)
+    assert np.all(np.abs(route(wide, 1.0)[:, 1]) < 0.3)
 
 
 def test_a_place_the_robot_backed_off_from_twice_moves_the_route_away_from_it():

@@ -187,6 +187,9 @@ class Router:
         if yaw is not None and p.route_turn_cost > 0.0 and p.route_turn_radius > 0.0:
             # a way that leaves backwards or sideways asks the vehicle to turn: it pays for it
             extra = extra + p.route_turn_cost * _turn_weight(grid, x, y, yaw, p.route_turn_radius)
+        if p.route_slow_cost > 0.0 and hasattr(perception, "slow_cells"):
+            # through grass at slow speed (and past what it hides): round it where that is short
+            extra = extra + p.route_slow_cost * grid.mask(perception.slow_cells())
         if self.failures and p.fail_cost > 0.0 and p.fail_radius > 0.0:
             # where the robot got stuck more than once: the route tries another way
             extra = extra + p.fail_cost * _failure_cost(grid, self.failures, p.fail_radius)

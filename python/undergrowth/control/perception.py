@@ -68,6 +68,14 @@ class OursPerception:
         tactile = (np.nan_to_num(layers["rating"], nan=0.0) >= 0.5) & ~critical
         return _field_centres(self.pipe, critical), _field_centres(self.pipe, tactile)
 
+    def slow_cells(self) -> np.ndarray:
+        """World (x, y) [m] of the map's fields holding an obstacle rated below 0.5 (what the
+        robot drives through at slow_speed: vegetation), for the route planner."""
+        layers = self.pipe.map.layers
+        rating = np.nan_to_num(layers["rating"], nan=1.0)
+        slow = (layers["critical"] < 0.5) & np.isin(layers["obstacle"], (1, 2)) & (rating < 0.5)
+        return _field_centres(self.pipe, slow)
+
 
 def _field_centres(pipe: Pipeline, mask: np.ndarray) -> np.ndarray:
     rows, cols = np.nonzero(mask)
@@ -176,6 +184,11 @@ class _Baseline(ABC):
         critical = np.isin(types, (3, 4, 6, 7))
         marks = np.array([(mx, my) for mx, my, _ in self._marks]).reshape(-1, 2)
         return np.concatenate([xy[critical], marks]), xy[(ratings >= 0.5) & ~critical]
+
+    def slow_cells(self) -> np.ndarray:
+        """World (x, y) [m] of the cells holding an obstacle rated below 0.5 (vegetation)."""
+        xy, types, ratings = self._obstacles()
+        return xy[(ratings < 0.5) & ~np.isin(types, (3, 4, 6, 7))]
 
     def after_update(self, vehicle: np.ndarray) -> None:
         self._pose = vehicle

@@ -136,6 +136,9 @@ class ControlParams:
     # nineteenth part)
     route_turn_cost: float = 0.0
     route_turn_radius: float = 2.0
+    # [per m] more on the cells that hold an obstacle rated below 0.5 (``slow_cells``: grass,
+    # which the robot crosses at slow_speed, and which hides rocks and steps); 0: off
+    route_slow_cost: float = 0.0
     # the operating area's border (the simulator's terrain) as a virtual critical wall the
     # behaviours read (``behaviours.fence_points``): evasions and back-offs drove robots off
     # the terrain, the baselines' most of all; False: only the route keeps inside
