@@ -137,7 +137,8 @@ class ControlParams:
     route_turn_cost: float = 0.0
     route_turn_radius: float = 2.0
     # [per m] more on the cells that hold an obstacle rated below 0.5 (``slow_cells``: grass,
-    # which the robot crosses at slow_speed, and which hides rocks and steps); 0: off
+    # which the robot crosses at slow_speed, and which hides rocks and steps). Off: at 1,
+    # ours scored 35 against 37 on 50 fresh courses (docs/control.md, twentieth part)
     route_slow_cost: float = 0.0
     # the operating area's border (the simulator's terrain) as a virtual critical wall the
     # behaviours read (``behaviours.fence_points``): evasions and back-offs drove robots off
