@@ -24,6 +24,7 @@ from typing import Any
 
 import numpy as np
 
+from undergrowth import CRITICAL_OBSTACLES
 from undergrowth.control.behaviours import to_vehicle_frame
 from undergrowth.pipeline import Pipeline, SectorMap
 
@@ -39,6 +40,7 @@ __all__ = [
 
 SYSTEMS = ("ours", "naive", "ground_only", "truth")
 _CRITICAL_TYPE = 3  # INSURMOUNTABLE
+_CRITICAL_TYPES = tuple(sorted(int(o) for o in CRITICAL_OBSTACLES))  # as Obstacle codes
 
 
 class OursPerception:
@@ -97,7 +99,7 @@ def fill_sectors(
     fdx = np.maximum(np.maximum(rear - vx, 0.0), vx - vehicle.front_x)
     fdy = np.maximum(np.maximum(-hw - vy, 0.0), vy - hw)
     dist = np.hypot(fdx, fdy)
-    critical = np.isin(types, (3, 4, 6, 7))
+    critical = np.isin(types, _CRITICAL_TYPES)
     out = {}
     for r in regions:
         k, n, extra = _sectors_of(r, vx, vy)
@@ -181,14 +183,14 @@ class _Baseline(ABC):
         """World (x, y) [m] of the critical cells the baseline sees (marks included) and of
         the cells it would test with the bumper, for the route planner."""
         xy, types, ratings = self._obstacles()
-        critical = np.isin(types, (3, 4, 6, 7))
+        critical = np.isin(types, _CRITICAL_TYPES)
         marks = np.array([(mx, my) for mx, my, _ in self._marks]).reshape(-1, 2)
         return np.concatenate([xy[critical], marks]), xy[(ratings >= 0.5) & ~critical]
 
     def slow_cells(self) -> np.ndarray:
         """World (x, y) [m] of the cells holding an obstacle rated below 0.5 (vegetation)."""
         xy, types, ratings = self._obstacles()
-        return xy[(ratings < 0.5) & ~np.isin(types, (3, 4, 6, 7))]
+        return xy[(ratings < 0.5) & ~np.isin(types, _CRITICAL_TYPES)]
 
     def after_update(self, vehicle: np.ndarray) -> None:
         self._pose = vehicle
