@@ -749,7 +749,7 @@ class BackOff(Behaviour):
         self._last_t: float | None = None
         self._was_rigid = False
         self._started = False  # the back-off's first cycle is over (its length capped)
-        self._straight = False  # the retrace would sweep a side into a field: straight back
+        self._curvature = 0.0  # [1/m] this cycle's: the retrace's, or straight back
 
     def observe(self, p: Perception, stopped_by_critical: bool) -> None:
         """Updates the trigger from the bumper and the stall timer (once per cycle)."""
@@ -795,21 +795,22 @@ class BackOff(Behaviour):
         if critical_behind(p, self.vehicle, 0.5 * self.vehicle.width, 0.3):
             self.remaining = 0.0
             return 0.0
-        self._straight = False
+        self._curvature = self._retrace(p)
         if self.p.backoff_sides > 0.0:
             narrow = 0.5 * self.vehicle.width + self.p.squeeze_margin
-            ks = np.array([self._retrace(p), 0.0])
+            ks = np.array([self._curvature, 0.0])
             free = swept_side_clearance(p.points(True, self.vehicle)[:, :2], ks, np.zeros(2),
                                         self.body, narrow, self.vehicle.front_x, 0.3,
                                         reverse=True)  # fmt: skip
             if not np.any(free >= 0.2):
                 self.remaining = 0.0
                 return 0.0
-            self._straight = bool(free[0] < 0.2)
+            if free[0] < 0.2:
+                self._curvature = 0.0
         return 1.0
 
     def output(self, p: Perception) -> Command:
-        return Command(-self.p.reverse_speed, 0.0 if self._straight else self._retrace(p))
+        return Command(-self.p.reverse_speed, self._curvature)
 
     def _retrace(self, p: Perception) -> float:
         """[1/m] the curvature that backs along the way the robot came: pure pursuit of the
