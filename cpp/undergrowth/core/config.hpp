@@ -214,9 +214,11 @@ struct TerrainParams {
     double roughness_overlap = 0.5;  ///< overlap of consecutive one-vehicle-length windows.
     double ledge_length = 2.4;       ///< [m] elevated stretches longer than this are ledges.
     double step_face_deg = 60.0;     ///< [deg] a step's face is at least this steep.
-    /// [deg] a gap in the ground returns seen under a shallower beam than this is a hole only
-    /// with its far side seen; 0: at any angle, the paper's rule. 12 degrees is 6.6 m for
-    /// RAVON's LMS291 at 1.4 m, 8 m for an HDL-64 at 1.73 m.
+    /// [deg] a gap in the ground returns whose edge a beam meets shallower than this is a hole
+    /// only with its far side seen; 0: at any angle, the paper's rule. The angle is to the
+    /// horizon, or to the approach's line where that falls away (on a slope down the beams meet
+    /// the ground more grazing). 12 degrees is 6.6 m on the flat for RAVON's LMS291 at 1.4 m,
+    /// 8 m for an HDL-64 at 1.73 m.
     double hole_depression_deg = 12.0;
 
     template <class Self, class F>
@@ -238,10 +240,11 @@ struct TerrainParams {
         f(p.hole_depression_deg,
           Between("hole_depression_deg", "deg",
                   "a gap in the ground returns whose edge the beam meets shallower than this "
-                  "below the sensor is a hole only if its far side is seen too, back at the "
-                  "approach's level (0: at any angle); at grazing angles the beams do not get "
-                  "through grass, the surface rides on its tops, and the drop from a meadow's "
-                  "tops to the bare ground beyond looks like a ditch's rim",
+                  "(below the horizon, or below the approach's line where that falls away) is "
+                  "a hole only if its far side is seen too, back at the approach's level (0: at "
+                  "any angle); at grazing angles the beams do not get through grass, the "
+                  "surface rides on its tops, and the drop from a meadow's tops to the bare "
+                  "ground beyond looks like a ditch's rim",
                   0.0, 90.0));
     }
 };

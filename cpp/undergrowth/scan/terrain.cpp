@@ -229,7 +229,17 @@ void FlagHoles(ColumnData* col, const AnalysisParams& a) {
                     }
                     return false;
                 };
-                const bool steep = col->sensor_z - edge.z >= a.tan_hole_depression * edge.s;
+                // The angle is the beam's to the approach where that falls away: on a slope
+                // down, the beam meets the ground at its depression less the slope, as grazing
+                // as on the flat much farther off (a 9 degree slope down, 12 m ahead, puts the
+                // edge 1.9 m below the ground under the wheels: 15 degrees below the sensor,
+                // 6 to the ground). On a slope up, the horizon stays the reference.
+                // With h the sensor's height over the edge, g the fall of the approach and t
+                // the tangent of the limit: atan(h / s) - atan(g) >= limit, without the atans.
+                const float h = col->sensor_z - edge.z;
+                const float g = std::max(0.0F, -ap.line.b);
+                const float t = a.tan_hole_depression;
+                const bool steep = h >= t * edge.s + g * (edge.s + t * h);
                 if ((!above_between || far.z < below - a.max_step) && far.z < below &&
                     far.z < seen - a.bands.ground_band && !ShallowFloor(*col, b, level, a) &&
                     (steep || far_side())) {

@@ -100,6 +100,37 @@ TEST(Terrain, ADropOffIsAHoleWhereItsEdgeIsSeenSteeply) {
     }
 }
 
+// A slope 9 degrees down from 1.5 m ahead, dropping off 0.8 m, with no far side. Measured from
+// the horizon, the beam over the edge falls steeply both 4 m and 11 m ahead (24 and 15
+// degrees); to the slope it meets the ground at 15 and 6 degrees. 11 m ahead that is as
+// grazing as 14 m ahead on the flat, where a drop alone proves no hole; 4 m ahead it is one.
+TEST(Terrain, OnASlopeDownTheAngleToTheGroundJudgesADropOff) {
+    const double fall = std::tan(9.0 * M_PI / 180.0);
+    Config any_angle;
+    any_angle.terrain.hole_depression_deg = 0.0;
+    for (const double at : {4.0, 11.0}) {
+        const double z = -fall * (at - 1.5);
+        Scene2D scene;
+        scene.Terrain({{-3.0, 0.0},
+                       {1.5, 0.0},
+                       {at, z},
+                       {at, z - 0.8},
+                       {60.0, z - 0.8 - fall * (60.0 - at)}});
+        for (const bool paper : {false, true}) {
+            const Seen seen = Look(scene, Lms291Beams(), 1, paper ? any_angle : Config());
+            int edge = 0;
+            for (std::size_t i = 0; i < seen.beams.size(); ++i) {
+                const Beam& b = seen.beams[i];
+                if (b.s > at - 0.6 && b.s <= at && b.z > z - 0.05) {
+                    edge +=
+                        seen.result.obstacle[i] == static_cast<std::uint8_t>(Obstacle::kNegative);
+                }
+            }
+            EXPECT_EQ(edge > 0, at < 6.0 || paper) << at << " " << paper;
+        }
+    }
+}
+
 // A dense meadow of 0.5 m grass ending 11 m ahead: seen from afar, the surface rides on the grass
 // tops, and the beam over the meadow's edge falls 0.5 m to the bare ground beyond, as over a
 // ditch's rim. At that grazing angle (6 degrees), with no far side seen back up at the
