@@ -181,6 +181,44 @@ def test_the_route_keeps_its_side_of_an_obstacle_when_both_sides_cost_about_the_
         assert side(router) == expect  # kept (hysteresis), or flipped without it
 
 
+class _Tactile(_Cells):
+    """A perception for the Router: no critical cells, fixed tactile ones."""
+
+    def __init__(self, tactile):
+        super().__init__(np.zeros((0, 2)))
+        self.tactile = np.asarray(tactile, dtype=float).reshape(-1, 2)
+
+    def route_cells(self):
+        return self.critical, self.tactile
+
+
+def test_route_tactile_cost_sets_how_far_the_route_goes_round_what_it_would_test():
+    """A stand of tall grass 6 m deep and 10 m wide across the trail, which the map holds as
+    fields to test every metre (what tall grass seen from afar gives). Going round it leaves
+    the trail's corridor; crossing it costs route_tactile_cost per metre more. At 8 the route
+    goes round; at 2 it crosses, and a single rock beside the way is still gone round."""
+    from undergrowth.control.loop import PathSensor, Router
+    from undergrowth.control.vehicle import ControlParams
+
+    xs, ys = np.meshgrid(np.arange(7.0, 13.01, 1.0), np.arange(-5.0, 5.01, 1.0))
+    stand = np.column_stack([xs.ravel(), ys.ravel()])
+
+    def route(cost, tactile):
+        trail = PathSensor(np.array([(0.0, 0.0), (40.0, 0.0)]), 3.0)
+        router = Router(ControlParams(route_tactile_cost=cost), trail)
+        router.replan(_Tactile(tactile), 0.0, 0.0, 0.0)
+        assert router.route is not None
+        return router.route.w
+
+    def off_trail(way):  # [m] the least, crossing the stand's depth
+        return float(np.abs(way[(way[:, 0] > 7.0) & (way[:, 0] < 13.0), 1]).min())
+
+    assert off_trail(route(8.0, stand)) > 5.0  # round the stand
+    assert off_trail(route(2.0, stand)) < 1.0  # through it
+    rock = np.array([(10.0, 0.0)])
+    assert _min_distance(route(2.0, rock), rock) >= 0.9 - 0.15  # but round a lone rock
+
+
 def test_the_route_pays_for_leaving_behind_the_robot():
     """A wall across the trail, 1.5 m ahead of the robot's track, with a way round each end.
     The robot stands a little north of the trail but drives south along the wall: the northern

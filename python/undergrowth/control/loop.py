@@ -194,7 +194,7 @@ class Router:
             # where the robot got stuck more than once: the route tries another way
             extra = extra + p.fail_cost * _failure_cost(grid, self.failures, p.fail_radius)
         way = plan(grid, (x, y), (float(target[0]), float(target[1])), p.route_clearance,
-                   extra=extra, comfort=p.route_comfort,
+                   tactile_cost=p.route_tactile_cost, extra=extra, comfort=p.route_comfort,
                    squeeze_cost=p.route_squeeze_cost)  # fmt: skip
         reach = p.route_clearance + 2.0 * p.route_resolution
         if way is None or len(way) < 2 or np.hypot(*(way[-1] - target)) > reach:

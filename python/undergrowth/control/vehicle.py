@@ -140,6 +140,9 @@ class ControlParams:
     # which the robot crosses at slow_speed, and which hides rocks and steps). Off: at 1,
     # ours scored 35 against 37 on 50 fresh courses (docs/control.md, twentieth part)
     route_slow_cost: float = 0.0
+    # [per m] more within route_clearance of a field to test with the bumper (rating >= 0.5,
+    # not critical): a test is slow, so the route goes round where there is room
+    route_tactile_cost: float = 8.0
     # the operating area's border (the simulator's terrain) as a virtual critical wall the
     # behaviours read (``behaviours.fence_points``): evasions and back-offs drove robots off
     # the terrain, the baselines' most of all; False: only the route keeps inside
