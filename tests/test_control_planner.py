@@ -151,13 +151,20 @@ def test_the_slow_cells_are_the_grass_for_truth_and_ours():
 
 
 class _Cells:
-    """A perception for the Router: fixed critical cells, no tactile ones."""
+    """A perception for the Router: fixed critical cells, and optionally fields to test with
+    the bumper (tactile) and grass (slow); none by default."""
 
-    def __init__(self, critical):
-        self.critical = np.asarray(critical, dtype=float).reshape(-1, 2)
+    def __init__(self, critical=(), tactile=(), slow=()):
+        def xy(cells):
+            return np.asarray(cells, dtype=float).reshape(-1, 2)
+
+        self.critical, self.tactile, self.slow = xy(critical), xy(tactile), xy(slow)
 
     def route_cells(self):
-        return self.critical, np.zeros((0, 2))
+        return self.critical, self.tactile
+
+    def slow_cells(self):
+        return self.slow
 
 
 def test_the_route_keeps_its_side_of_an_obstacle_when_both_sides_cost_about_the_same():
@@ -181,17 +188,6 @@ def test_the_route_keeps_its_side_of_an_obstacle_when_both_sides_cost_about_the_
         assert side(router) == expect  # kept (hysteresis), or flipped without it
 
 
-class _Tactile(_Cells):
-    """A perception for the Router: no critical cells, fixed tactile ones."""
-
-    def __init__(self, tactile):
-        super().__init__(np.zeros((0, 2)))
-        self.tactile = np.asarray(tactile, dtype=float).reshape(-1, 2)
-
-    def route_cells(self):
-        return self.critical, self.tactile
-
-
 def test_route_tactile_cost_sets_how_far_the_route_goes_round_what_it_would_test():
     """A stand of tall grass 6 m deep and 10 m wide across the trail, which the map holds as
     fields to test every metre (what tall grass seen from afar gives). Going round it leaves
@@ -206,7 +202,7 @@ def test_route_tactile_cost_sets_how_far_the_route_goes_round_what_it_would_test
     def route(cost, tactile):
         trail = PathSensor(np.array([(0.0, 0.0), (40.0, 0.0)]), 3.0)
         router = Router(ControlParams(route_tactile_cost=cost), trail)
-        router.replan(_Tactile(tactile), 0.0, 0.0, 0.0)
+        router.replan(_Cells(tactile=tactile), 0.0, 0.0, 0.0)
         assert router.route is not None
         return router.route.w
 
@@ -251,17 +247,6 @@ def test_the_route_pays_for_leaving_behind_the_robot():
         assert w[grid.cell(x, y)] == pytest.approx(expect, abs=0.02)
 
 
-class _Grass(_Cells):
-    """A perception for the Router: no critical cells, a patch of grass (slow cells)."""
-
-    def __init__(self, slow):
-        super().__init__(np.zeros((0, 2)))
-        self.slow = np.asarray(slow, dtype=float).reshape(-1, 2)
-
-    def slow_cells(self):
-        return self.slow
-
-
 def test_the_route_goes_round_grass_when_that_is_short_and_through_it_when_not():
     """A grass patch on the trail 6 m ahead: 4 m long, 3 m wide to the north of the trail's
     line but 1 m to the south. With route_slow_cost the route goes round its southern edge (a
@@ -277,7 +262,7 @@ def test_the_route_goes_round_grass_when_that_is_short_and_through_it_when_not()
     def route(slow, cost):
         trail = PathSensor(np.array([(0.0, 0.0), (40.0, 0.0)]), 3.0)
         router = Router(ControlParams(route_keep=0.0, route_slow_cost=cost), trail)
-        router.replan(_Grass(slow), 0.0, 0.0, 0.0)
+        router.replan(_Cells(slow=slow), 0.0, 0.0, 0.0)
         w = router.route.w
         return w[(w[:, 0] > 6.5) & (w[:, 0] < 9.5)]
 
