@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from undergrowth import CRITICAL_OBSTACLES
+from undergrowth import CRITICAL_OBSTACLES, Obstacle
 from undergrowth.control.behaviours import to_vehicle_frame
 from undergrowth.pipeline import Pipeline, SectorMap
 
@@ -41,6 +41,7 @@ __all__ = [
 SYSTEMS = ("ours", "naive", "ground_only", "truth")
 _CRITICAL_TYPE = 3  # INSURMOUNTABLE
 _CRITICAL_TYPES = tuple(sorted(int(o) for o in CRITICAL_OBSTACLES))  # as Obstacle codes
+_TESTED_TYPES = (int(Obstacle.VEGETATION), int(Obstacle.TACTILE))  # driven through or tested
 
 
 class OursPerception:
@@ -75,7 +76,8 @@ class OursPerception:
         robot drives through at slow_speed: vegetation), for the route planner."""
         layers = self.pipe.map.layers
         rating = np.nan_to_num(layers["rating"], nan=1.0)
-        slow = (layers["critical"] < 0.5) & np.isin(layers["obstacle"], (1, 2)) & (rating < 0.5)
+        held = np.isin(layers["obstacle"], _TESTED_TYPES)
+        slow = (layers["critical"] < 0.5) & held & (rating < 0.5)
         return _field_centres(self.pipe, slow)
 
 
