@@ -39,7 +39,7 @@ __all__ = [
 ]
 
 SYSTEMS = ("ours", "naive", "ground_only", "truth")
-_CRITICAL_TYPE = int(Obstacle.INSURMOUNTABLE)  # what the baselines call every obstacle
+_CRITICAL_TYPE = int(Obstacle.INSURMOUNTABLE)  # the baselines' obstacles and bumper marks
 _CRITICAL_TYPES = tuple(sorted(int(o) for o in CRITICAL_OBSTACLES))  # as Obstacle codes
 _TESTED_TYPES = (int(Obstacle.VEGETATION), int(Obstacle.TACTILE))  # driven through or tested
 
