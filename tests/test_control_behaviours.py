@@ -19,6 +19,7 @@ from undergrowth.control.behaviours import (
     Swept,
     TactileCreep,
     Track,
+    TurnAround,
     driven_over,
     fence_points,
     maximum_fusion,
@@ -661,6 +662,64 @@ def test_the_turn_around_ends_after_turn_reverse_metres():
         steps += 1
         d = net.step(perceive(*wall, path_bearing=behind, speed=-0.4, t=t))
     assert t == pytest.approx(ControlParams().turn_reverse / 0.4, abs=0.15)
+
+
+def test_a_k_turn_alternates_reverse_and_forward_legs_towards_the_point():
+    """turn_legs > 1: a reverse leg stopped by what stands behind hands over to a forward leg
+    on the tightest turn towards the point (which swings the heading the same way as the
+    reverse leg did), and that one, stopped by the wall ahead, to a reverse leg again, until
+    turn_legs legs are driven. turn_legs = 1 (reversing alone) ends at the first block, as
+    it does where the forward turn has less than turn_leg_free [m] of room."""
+    from undergrowth.control.vehicle import Vehicle, VehicleState
+
+    rear_x = V.front_x - V.length
+    behind = math.radians(150.0)
+
+    def wall(x):  # ahead and to the left: the tightest left turn runs into it
+        return [(x, y, 3, 1.0) for y in np.arange(-1.0, 2.01, 0.2)]
+
+    rear = [(rear_x - 0.1, y, 3, 1.0) for y in (-0.4, 0.0, 0.4)]
+    roomy, close, tight = wall(1.2), wall(0.8), wall(1.0)  # forward turn free 0.37, 0.09, 0.25 m
+    assert TurnAround(V)._forward_free(perceive(*roomy), 1) >= ControlParams().turn_leg_free
+    assert TurnAround(V)._forward_free(perceive(*tight), 1) < ControlParams().turn_leg_free
+
+    def drive(net, scenes):
+        out = []
+        for i, scene in enumerate(scenes):
+            d = net.step(perceive(*scene, path_bearing=behind, speed=-0.4, t=0.1 * i))
+            out.append((d.mode, math.copysign(1.0, d.command.speed), d.command.curvature))
+        return out
+
+    kmax = TurnAround(V).max_curvature
+    net = Network(V, ControlParams(turn_legs=4))
+    got = drive(net, [roomy, roomy + rear, close, roomy + rear, close])
+    rev = ("turn_around", -1.0, pytest.approx(-kmax))
+    fwd = ("turn_around", 1.0, pytest.approx(kmax))
+    assert got[:4] == [rev, fwd, rev, fwd]  # four legs
+    assert got[4][0] != "turn_around" and net.turn.turns == 1  # and no fifth
+    # the forward leg swings the heading towards the point, as the reverse leg does
+    for speed, k in ((-0.4, -kmax), (0.4, kmax)):
+        car = Vehicle(CFG)
+        car.state = VehicleState(0.0, 0.0, 0.0, 0.0, *car.wheel_angles(k))
+        car.command(speed, k)
+        for _ in range(50):
+            car.step(0.02)
+        assert car.state.yaw > 0.15
+    # reversing alone: the first block ends the turn
+    got = drive(Network(V, ControlParams(turn_legs=1)), [roomy, roomy + rear])
+    assert got[0] == rev and got[1][0] != "turn_around"
+    # no room for a forward leg: the turn ends too
+    got = drive(Network(V, ControlParams(turn_legs=4)), [tight, tight + rear])
+    assert got[0] == rev and got[1][0] != "turn_around"
+    # the bumper meets a rock on a forward leg: the back-off ends the turn, which does not
+    # come back when the back-off is over
+    from undergrowth.sim.contact import BumperReading
+
+    net = Network(V, ControlParams(turn_legs=4))
+    assert drive(net, [roomy, roomy + rear]) == [rev, fwd]
+    hard = BumperReading(0.06, True, (V.front_x + 0.05, 0.0), "rock", False)
+    d = net.step(perceive(*roomy, path_bearing=behind, speed=0.4, t=0.3, bumper=hard))
+    assert d.mode == "back_off" and not net.turn.active
 
 
 def test_the_turn_around_goes_on_while_the_forward_turn_is_still_blocked():

@@ -840,18 +840,30 @@ class TurnAround(Behaviour):
     obstacle stands within 0.4 m behind or the body's sides would sweep into one
     (``swept_side_clearance`` reversing). Without it the evasion, active before the obstacles
     ahead, picked a new forward arc every cycle and drove the robot on away from the route
-    (held-out courses 9005, 10008, 12006)."""
+    (held-out courses 9005, 10008, 12006).
+
+    A K-turn with turn_legs > 1: a reverse leg stopped by what stands behind hands over to a
+    forward leg on the tightest turn towards the point (which turns the heading the same way)
+    if that turn is free for turn_leg_free, and a forward leg stopped within 0.2 m (STOP_FREE)
+    to a reverse leg again, up to turn_legs legs; a forward leg of FORWARD_LEG ends the turn,
+    and so does a back-off. Reversing alone, the evasion drove the forward legs and chose the
+    arc that was free for evade_free, away from the point: the robot rocked between two
+    branches 2.5 m apart (47006)."""
 
     name = "turn_around"
     REAR_GAP = 0.4  # [m] a critical obstacle this close behind the footprint ends the turn
     START_FREE = 1.0  # [m] the reversing turn's body sweep must be free this far to start
     STOP_FREE = 0.2  # [m] and ends the turn once free less than this
+    FORWARD_LEG = 2.0  # [m] a K-turn's forward leg this long ends the turn
 
     def __init__(self, vehicle: Any, params: ControlParams | None = None) -> None:
         super().__init__(vehicle, params)
         self.active = False
         self.side = 0  # +1: the point lies to the left
         self.reversed = 0.0  # [m] in this turn
+        self.forward = False  # on a forward leg of a K-turn (turn_legs > 1)
+        self.legs = 0  # legs driven in this turn
+        self.leg = 0.0  # [m] driven in this leg
         self.turns = 0
         self._last_t: float | None = None
 
@@ -884,16 +896,22 @@ class TurnAround(Behaviour):
         b = p.path_bearing
         if self.active:
             self.reversed += max(-p.speed, 0.0) * dt
+            self.leg += abs(p.speed) * dt
             # done once the point lies within turn_done_deg and the tightest forward turn
             # towards it is free for turn_blocked: with that turn still blocked the evasion
             # turned the other way, the point fell behind again, and the robot rocked to and
             # fro in place (held-out 18009: 60 s creeping before a ditch's end)
-            done = abs(b) < math.radians(self.p.turn_done_deg) and (
-                self._forward_free(p, self.side) >= self.p.turn_blocked
-            )
-            blocked = self._rear_blocked(p) or self._reverse_free(p, self.side) < self.STOP_FREE
-            if done or self.reversed >= self.p.turn_reverse or blocked:
+            ahead = self._forward_free(p, self.side)
+            done = abs(b) < math.radians(self.p.turn_done_deg) and ahead >= self.p.turn_blocked
+            if done or self.reversed >= self.p.turn_reverse:
                 self.active = False
+            elif self.forward:  # a K-turn's forward leg: on until its turn is blocked
+                if self.leg >= self.FORWARD_LEG:
+                    self.active = False
+                elif ahead < self.STOP_FREE:
+                    self._next_leg(p, ahead, reverse=True)
+            elif self._rear_blocked(p) or self._reverse_free(p, self.side) < self.STOP_FREE:
+                self._next_leg(p, ahead, reverse=False)
             return
         if abs(b) < math.radians(self.p.turn_behind_deg) or p.speed > self.p.turn_max_speed:
             return
@@ -902,12 +920,31 @@ class TurnAround(Behaviour):
             return
         if self._reverse_free(p, side) >= self.START_FREE:
             self.active, self.side, self.reversed = True, side, 0.0
+            self.forward, self.legs, self.leg = False, 1, 0.0
             self.turns += 1
+
+    def _next_leg(self, p: Perception, ahead: float, reverse: bool) -> None:
+        """The leg is blocked: the next one of the K-turn if turn_legs allows it and it has
+        room (forward: the tightest turn towards the point free for turn_leg_free; reverse: as
+        a turn-around starts), else the turn ends."""
+        if self.legs >= self.p.turn_legs:
+            room = False
+        elif reverse:
+            room = not self._rear_blocked(p) and self._reverse_free(p, self.side) >= self.START_FREE
+        else:
+            room = ahead >= self.p.turn_leg_free
+        if room:
+            self.forward, self.leg = not reverse, 0.0
+            self.legs += 1
+        else:
+            self.active = False
 
     def stimulation(self, p: Perception) -> float:
         return 1.0 if self.active else 0.0
 
     def output(self, p: Perception) -> Command:
+        if self.forward:
+            return Command(self.p.reverse_speed, self.side * self.max_curvature)
         # reversing, the yaw turns opposite to the curvature's sign
         return Command(-self.p.reverse_speed, -self.side * self.max_curvature)
 

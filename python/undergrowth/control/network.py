@@ -69,6 +69,8 @@ class Network:
         self.creep.observe(p)
         self.turn.observe(p)
         back = self.back.evaluate(p)
+        if back.a > 0.0 and self.turn.forward:
+            self.turn.active = False  # a K-turn's forward leg met something: backing off ends it
         mark, self.back.mark = self.back.mark, None
         turn = self.turn.evaluate(p, back.a)
         reverse = max(back.a, turn.a)

@@ -101,11 +101,16 @@ class ControlParams:
     # turn_blocked [m], at most turn_max_speed [m/s]: reverse on the tightest turn the other way
     # until the point lies within turn_done_deg with that forward turn free for turn_blocked,
     # or turn_reverse [m] are reversed
+    # turn_legs: a reverse leg that is blocked hands over to a forward leg on the tightest turn
+    # towards the point (free at least turn_leg_free [m]), and that one, blocked, to a reverse
+    # leg again: a K-turn of at most turn_legs legs (1: reversing alone)
     turn_behind_deg: float = 120.0
     turn_blocked: float = 1.5
     turn_max_speed: float = 1.2
     turn_done_deg: float = 90.0
     turn_reverse: float = 3.0
+    turn_legs: int = 6
+    turn_leg_free: float = 0.3
     stall_time: float = 2.0  # [s] stopped this long by a critical obstacle: back off
     # route (navigation layer above the behaviours, python/undergrowth/control/planner.py)
     # [s] between routes over the map's critical cells; 0: no route, the behaviours follow
