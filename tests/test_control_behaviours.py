@@ -169,9 +169,29 @@ def test_evade_turns_tightest_when_the_path_leads_back():
     assert back.u.curvature == pytest.approx(evade.max_curvature)
     widest = 2.0 * math.sin(math.radians(50.0)) / ControlParams().lookahead
     assert evade.max_curvature > widest
-    # with the point within the arcs' reach the candidates are the arcs and crabs as before
-    ahead = EvadeCritical(V).evaluate(perceive(*wall, path_bearing=math.radians(40)))
+    # with the point within the arcs' reach and evade_tightest off, the candidates are the
+    # arcs and crabs alone
+    arcs_only = EvadeCritical(V, ControlParams(evade_tightest=0))
+    ahead = arcs_only.evaluate(perceive(*wall, path_bearing=math.radians(40)))
     assert ahead.u.curvature <= widest + 1e-9
+
+
+def test_evade_tightest_makes_the_tightest_turns_candidates_with_the_path_ahead_too():
+    """A wall 2.4 m ahead, the route's look-ahead point 40 degrees to the right: every arc to a
+    bearing within 50 degrees runs into the wall within evade_free, so without the tightest
+    turns the evasion squeezes towards the wall (and stops before it); with evade_tightest
+    the tightest right turn, which keeps clear of it, is the way (at the normal width)."""
+    wall = [(2.4, y, 3, 1.0) for y in np.arange(-4.0, 3.01, 0.2)]
+    p = perceive(*wall, path_bearing=math.radians(-40), path_distance=3.0)
+    k, _, squeeze = EvadeCritical(V, ControlParams(evade_tightest=0)).best_bearing(p)
+    widest = 2.0 * math.sin(math.radians(50.0)) / ControlParams().lookahead
+    assert squeeze and abs(k) <= widest + 1e-9
+    evade = EvadeCritical(V, ControlParams(evade_tightest=1))
+    k, crab, squeeze = evade.best_bearing(p)
+    assert not squeeze and crab == 0.0 and k == pytest.approx(-evade.max_curvature)
+    # nothing in the way: the arc towards the point, not the tightest turn
+    k, _, _ = evade.best_bearing(perceive(path_bearing=math.radians(-40), path_distance=3.0))
+    assert -widest <= k < 0.0
 
 
 class _Bumper:

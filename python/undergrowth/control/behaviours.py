@@ -657,9 +657,11 @@ class EvadeCritical(Behaviour):
         pts = p.points(True, self.vehicle)
         look, need, fx = self.p.lookahead, self.p.evade_free, self.vehicle.front_x
         arcs, bearings = 2.0 * np.sin(self.bearings) / look, self.bearings
-        if abs(p.path_bearing) > self.bearings[-1]:
+        if abs(p.path_bearing) > self.bearings[-1] or self.p.evade_tightest > 0.0:
             # the path lies beyond the widest arc (the route leads back round what blocks the
-            # way): the tightest turns the steering allows are candidates too
+            # way), or evade_tightest: the tightest turns the steering allows are candidates
+            # too (ranked as the arcs are: with the path 40 degrees off and every arc to it
+            # blocked, the tightest turn may still pass what blocks them)
             kmax = self.max_curvature
             if kmax > arcs[-1]:
                 arcs = np.concatenate([arcs, [kmax, -kmax]])

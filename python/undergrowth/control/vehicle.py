@@ -67,6 +67,11 @@ class ControlParams:
     probe_speed: float = 0.3  # [m/s] pushing on while the bumper meets only yielding vegetation
     evade_distance: float = 6.0  # [m] critical obstacles this close in the corridor: evade
     evade_free: float = 2.5  # [m] an arc free this far is a way out
+    # 1: the tightest turns the steering allows are evasion candidates whatever the path's
+    # bearing (EvadeCritical.best_bearing); 0: only where the path lies beyond the widest arc
+    # (50 degrees at the look-ahead), so with the path 40-60 degrees off and those arcs
+    # blocked the robot squeezed towards what blocked them, stopped and backed off
+    evade_tightest: float = 1.0
     stop_margin: float = 0.35  # [m] stop this far before a critical obstacle (plus braking)
     corridor_margin: float = 0.2  # [m] lateral margin of the swept corridor on each side
     side_margin: float = 0.25  # [m] no turning towards a critical obstacle this close beside
