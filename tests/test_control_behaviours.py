@@ -803,6 +803,61 @@ def test_backing_off_never_swings_a_side_into_what_stands_beside_it():
     assert off.evaluate(seen(left_rear, track=came)).u.curvature == pytest.approx(k)
 
 
+def test_a_back_off_blocked_straight_back_reverses_on_the_turn_that_stays_free():
+    """A field just behind the rear's left corner blocks backing straight (and the retrace of
+    a straight track): the back-off reverses on the tightest turn that swings the rear away
+    from it, for as far as that turn's body sweep is free, holds that turn, and the body,
+    driven along it in the vehicle model, never covers the field. With the field behind the
+    rear's middle, which every turn's rear meets, or with backoff_arcs=0, it ends at once.
+    Both turns free, it takes the one that swings the heading towards the path. (A robot
+    stopped with a field 0.3 m behind its rear stood still until the drive stalled.)"""
+    from undergrowth.control.vehicle import Vehicle, VehicleState, control_config
+
+    regions = Pipeline(control_config(CFG, ControlParams())).regions
+
+    def seen(*obstacles, path_bearing=0.0):
+        a = np.array(obstacles, dtype=float).reshape(-1, 4)
+        maps = fill_sectors(regions, a[:, :2], a[:, 2].astype(np.uint8),
+                            a[:, 3].astype(np.float32), np.eye(4), V)  # fmt: skip
+        return Perception(maps, path_bearing=path_bearing, path_distance=3.0,
+                          goal_distance=20.0, track=came)  # fmt: skip
+
+    came = np.column_stack([-np.arange(3.0, -0.01, -0.2), np.zeros(16)])  # straight, oldest first
+    hw, rear, kmax = 0.5 * V.width, V.front_x - V.length, BackOff(V).max_curvature
+    corner = (rear - 0.2, hw - 0.1, 3, 1.0)
+    for bearing in (1.0, -1.0):  # the field decides, whatever the path's side
+        back = BackOff(V)
+        back.remaining = 2.5
+        st = back.evaluate(seen(corner, path_bearing=bearing))
+        assert st.a == 1.0 and st.u.speed < 0.0 and st.u.curvature == pytest.approx(-kmax)
+        assert back.evaluate(seen(corner, path_bearing=-bearing)).u == st.u  # held
+    car = Vehicle(CFG)
+    car.state = VehicleState(0.0, 0.0, 0.0, 0.0, *car.wheel_angles(st.u.curvature))
+    car.command(st.u.speed, st.u.curvature)
+    for _ in range(150):  # 1.2 m
+        car.step(0.02)
+        c, s = math.cos(car.state.yaw), math.sin(car.state.yaw)
+        dx, dy = corner[0] - car.state.x, corner[1] - car.state.y
+        x, y = c * dx + s * dy, -s * dx + c * dy  # the field in the vehicle frame
+        assert not (rear <= x <= V.front_x and abs(y) <= hw), (car.state, x, y)
+    assert car.state.yaw > 0.5  # reversing at k < 0 swung the heading left a good way
+    middle = BackOff(V)
+    middle.remaining = 2.5
+    assert middle.evaluate(seen((rear - 0.2, 0.0, 3, 1.0))).a == 0.0
+    assert middle.remaining == 0.0
+    off = BackOff(V, ControlParams(backoff_arcs=0.0))
+    off.remaining = 2.5
+    assert off.evaluate(seen(corner)).a == 0.0
+    for bearing in (1.0, -1.0):  # nothing behind: the turn towards the path comes first
+        k = BackOff(V)._free_arc(seen(path_bearing=bearing))
+        car = Vehicle(CFG)
+        car.state = VehicleState(0.0, 0.0, 0.0, 0.0, *car.wheel_angles(k))
+        car.command(-0.4, k)
+        for _ in range(50):
+            car.step(0.02)
+        assert car.state.yaw * bearing > 0.15
+
+
 def test_a_back_off_reverses_no_further_than_the_way_the_robot_came():
     """1.2 m of track behind the robot: the back-off ends after 1.2 m, not backoff_distance;
     no track at all (at the start): it does not reverse into the ground nobody saw."""

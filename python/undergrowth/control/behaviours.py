@@ -752,6 +752,8 @@ class BackOff(Behaviour):
         self._was_rigid = False
         self._started = False  # the back-off's first cycle is over (its length capped)
         self._curvature = 0.0  # [1/m] this cycle's: the retrace's, or straight back
+        self._arc: float | None = None  # [1/m] the reversing turn taken where both were blocked
+        self._arc_length = 0.0  # [m] how far that turn was free
 
     def observe(self, p: Perception, stopped_by_critical: bool) -> None:
         """Updates the trigger from the bumper and the stall timer (once per cycle)."""
@@ -780,6 +782,7 @@ class BackOff(Behaviour):
         self.remaining = self.p.backoff_distance
         self._stopped_since = None
         self._started = False
+        self._arc = None
         if self.evade is not None:
             self.evade.avoid_side = self.evade.side if self.evade.side != 0 else 1
             self.evade.side = -self.evade.avoid_side
@@ -794,22 +797,49 @@ class BackOff(Behaviour):
                 if self.remaining <= 0.0:
                     self.remaining = 0.0
                     return 0.0
-        if critical_behind(p, self.vehicle, 0.5 * self.vehicle.width, 0.3):
-            self.remaining = 0.0
-            return 0.0
-        self._curvature = self._retrace(p)
-        if self.p.backoff_sides > 0.0:
-            narrow = 0.5 * self.vehicle.width + self.p.squeeze_margin
-            ks = np.array([self._curvature, 0.0])
-            free = swept_side_clearance(p.points(True, self.vehicle)[:, :2], ks, np.zeros(2),
-                                        self.body, narrow, self.vehicle.front_x, 0.3,
-                                        reverse=True)  # fmt: skip
-            if not np.any(free >= 0.2):
+        if self._arc is not None:  # reversing on a turn: on while its sweep stays free
+            if self._swept(p, np.array([self._arc]), 0.3)[0] < 0.2:
                 self.remaining = 0.0
                 return 0.0
-            if free[0] < 0.2:
-                self._curvature = 0.0
+            self._curvature = self._arc
+            return 1.0
+        blocked = critical_behind(p, self.vehicle, 0.5 * self.vehicle.width, 0.3)
+        if not blocked:
+            self._curvature = self._retrace(p)
+            if self.p.backoff_sides > 0.0:
+                free = self._swept(p, np.array([self._curvature, 0.0]), 0.3)
+                blocked = not np.any(free >= 0.2)
+                if free[0] < 0.2:
+                    self._curvature = 0.0
+        if blocked:
+            arc = self._free_arc(p) if self.p.backoff_arcs > 0.0 else None
+            if arc is None:
+                self.remaining = 0.0
+                return 0.0
+            self._arc = self._curvature = arc
+            self.remaining = min(self.remaining, self._arc_length)
         return 1.0
+
+    def _swept(self, p: Perception, ks: np.ndarray, horizon: float) -> np.ndarray:
+        """[m] how far reversing at each curvature runs before the body (its sides, its rear)
+        sweeps into a critical field kept squeeze_margin off the footprint."""
+        narrow = 0.5 * self.vehicle.width + self.p.squeeze_margin
+        return swept_side_clearance(p.points(True, self.vehicle)[:, :2], ks, np.zeros(len(ks)),
+                                    self.body, narrow, self.vehicle.front_x, horizon,
+                                    reverse=True)  # fmt: skip
+
+    def _free_arc(self, p: Perception) -> float | None:
+        """[1/m] the curvature of the tightest reversing turn free for backoff_arc_free,
+        the one that swings the heading towards the path's point first (reversing turns the
+        yaw against the curvature's sign), or None; sets _arc_length to how far it is free."""
+        toward = -1.0 if p.path_bearing >= 0.0 else 1.0
+        ks = np.array([toward, -toward]) * self.max_curvature
+        free = self._swept(p, ks, self.p.backoff_distance)
+        for k, d in zip(ks, free, strict=True):
+            if d >= self.p.backoff_arc_free:
+                self._arc_length = float(d)
+                return float(k)
+        return None
 
     def output(self, p: Perception) -> Command:
         return Command(-self.p.reverse_speed, self._curvature)

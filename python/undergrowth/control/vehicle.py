@@ -95,6 +95,13 @@ class ControlParams:
     # 1: backing off, the body's sides may not sweep into a critical field (the retrace, else
     # straight back, else the back-off ends; ``swept_side_clearance``); 0: the rear gap only
     backoff_sides: float = 1.0
+    # 1: where straight back and the retrace are blocked, the back-off reverses on the
+    # tightest turn either way whose body sweep (``swept_side_clearance``) is free for
+    # backoff_arc_free [m], the one that swings the heading towards the path first; 0: the
+    # back-off ends. Without it a robot stopped with a critical field 0.3 m behind its rear
+    # stood still until the drive stalled, though a reversing turn was free (45007, 45009)
+    backoff_arcs: float = 1.0
+    backoff_arc_free: float = 0.5
     # 1: a back-off reverses no further than the track (``Perception.track``) reaches: the
     # ground driven over; 0: backoff_distance whatever
     backoff_track_only: float = 1.0
