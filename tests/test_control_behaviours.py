@@ -849,7 +849,7 @@ def test_a_back_off_blocked_straight_back_reverses_on_the_turn_that_stays_free()
     off.remaining = 2.5
     assert off.evaluate(seen(corner)).a == 0.0
     for bearing in (1.0, -1.0):  # nothing behind: the turn towards the path comes first
-        k = BackOff(V)._free_arc(seen(path_bearing=bearing))
+        k, _ = BackOff(V)._free_arc(seen(path_bearing=bearing))
         car = Vehicle(CFG)
         car.state = VehicleState(0.0, 0.0, 0.0, 0.0, *car.wheel_angles(k))
         car.command(-0.4, k)

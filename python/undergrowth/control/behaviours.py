@@ -462,6 +462,21 @@ class Behaviour(ABC):
     def half_width(self) -> float:
         return 0.5 * self.vehicle.width + self.p.corridor_margin
 
+    @property
+    def narrow(self) -> float:
+        """[m] the narrow half width: critical field centres kept squeeze_margin (half a
+        field) off the footprint, so the field stays outside it."""
+        return 0.5 * self.vehicle.width + self.p.squeeze_margin
+
+    def reverse_sweep(self, p: Perception, curvatures: np.ndarray, horizon: float) -> np.ndarray:
+        """[m] how far reversing at each curvature runs, up to horizon, before the body (its
+        sides, its rear) sweeps into a critical field within ``narrow``
+        (``swept_side_clearance`` reversing)."""
+        k = np.asarray(curvatures, dtype=float)
+        return swept_side_clearance(p.points(True, self.vehicle), k, np.zeros(len(k)), self.body,
+                                    self.narrow, self.vehicle.front_x, horizon,
+                                    reverse=True)  # fmt: skip
+
     @abstractmethod
     def stimulation(self, p: Perception) -> float: ...
 
@@ -609,8 +624,7 @@ class StopCritical(Behaviour):
 
     def stimulation(self, p: Perception) -> float:
         pts = p.points(True, self.vehicle)
-        hw = 0.5 * self.vehicle.width + self.p.squeeze_margin
-        d = path_clearance(pts, p.curvature, p.crab, hw, self.vehicle.front_x)
+        d = path_clearance(pts, p.curvature, p.crab, self.narrow, self.vehicle.front_x)
         brake = max(p.speed, 0.0) ** 2 / (2.0 * self.p.max_decel)
         return 1.0 if d <= self.p.stop_margin + brake else 0.0
 
@@ -670,9 +684,7 @@ class EvadeCritical(Behaviour):
         curv = np.concatenate([arcs, np.zeros(len(self.crabs))])
         crab = np.concatenate([np.zeros(nb), self.crabs])
         heading = np.concatenate([bearings, self.crabs])
-        w = 0.5 * self.vehicle.width
-        narrow = w + self.p.squeeze_margin
-        hws = (self.half_width, narrow, narrow)
+        hws = (self.half_width, self.narrow, self.narrow)
         wider = np.full(len(curv), need)
         squeeze = False
         for level, hw in enumerate(hws):
@@ -753,7 +765,6 @@ class BackOff(Behaviour):
         self._started = False  # the back-off's first cycle is over (its length capped)
         self._curvature = 0.0  # [1/m] this cycle's: the retrace's, or straight back
         self._arc: float | None = None  # [1/m] the reversing turn taken where both were blocked
-        self._arc_length = 0.0  # [m] how far that turn was free
 
     def observe(self, p: Perception, stopped_by_critical: bool) -> None:
         """Updates the trigger from the bumper and the stall timer (once per cycle)."""
@@ -798,16 +809,15 @@ class BackOff(Behaviour):
                     self.remaining = 0.0
                     return 0.0
         if self._arc is not None:  # reversing on a turn: on while its sweep stays free
-            if self._swept(p, np.array([self._arc]), 0.3)[0] < 0.2:
+            if self.reverse_sweep(p, [self._arc], 0.3)[0] < 0.2:
                 self.remaining = 0.0
                 return 0.0
-            self._curvature = self._arc
             return 1.0
         blocked = critical_behind(p, self.vehicle, 0.5 * self.vehicle.width, 0.3)
         if not blocked:
             self._curvature = self._retrace(p)
             if self.p.backoff_sides > 0.0:
-                free = self._swept(p, np.array([self._curvature, 0.0]), 0.3)
+                free = self.reverse_sweep(p, [self._curvature, 0.0], 0.3)
                 blocked = not np.any(free >= 0.2)
                 if free[0] < 0.2:
                     self._curvature = 0.0
@@ -816,29 +826,20 @@ class BackOff(Behaviour):
             if arc is None:
                 self.remaining = 0.0
                 return 0.0
-            self._arc = self._curvature = arc
-            self.remaining = min(self.remaining, self._arc_length)
+            self._arc = self._curvature = arc[0]
+            self.remaining = min(self.remaining, arc[1])
         return 1.0
 
-    def _swept(self, p: Perception, ks: np.ndarray, horizon: float) -> np.ndarray:
-        """[m] how far reversing at each curvature runs before the body (its sides, its rear)
-        sweeps into a critical field kept squeeze_margin off the footprint."""
-        narrow = 0.5 * self.vehicle.width + self.p.squeeze_margin
-        return swept_side_clearance(p.points(True, self.vehicle)[:, :2], ks, np.zeros(len(ks)),
-                                    self.body, narrow, self.vehicle.front_x, horizon,
-                                    reverse=True)  # fmt: skip
-
-    def _free_arc(self, p: Perception) -> float | None:
-        """[1/m] the curvature of the tightest reversing turn free for backoff_arc_free,
-        the one that swings the heading towards the path's point first (reversing turns the
-        yaw against the curvature's sign), or None; sets _arc_length to how far it is free."""
+    def _free_arc(self, p: Perception) -> tuple[float, float] | None:
+        """(curvature [1/m], free [m]) of the tightest reversing turn free for
+        backoff_arc_free, the one that swings the heading towards the path's point first
+        (reversing turns the yaw against the curvature's sign), or None."""
         toward = -1.0 if p.path_bearing >= 0.0 else 1.0
         ks = np.array([toward, -toward]) * self.max_curvature
-        free = self._swept(p, ks, self.p.backoff_distance)
+        free = self.reverse_sweep(p, ks, self.p.backoff_distance)
         for k, d in zip(ks, free, strict=True):
             if d >= self.p.backoff_arc_free:
-                self._arc_length = float(d)
-                return float(k)
+                return float(k), float(d)
         return None
 
     def output(self, p: Perception) -> Command:
@@ -899,11 +900,6 @@ class TurnAround(Behaviour):
         self.turns = 0
         self._last_t: float | None = None
 
-    @property
-    def narrow(self) -> float:
-        """[m] the half width it keeps critical fields off: the footprint plus squeeze_margin."""
-        return 0.5 * self.vehicle.width + self.p.squeeze_margin
-
     def _rear_blocked(self, p: Perception) -> bool:
         return critical_behind(p, self.vehicle, self.narrow, self.REAR_GAP)
 
@@ -916,10 +912,7 @@ class TurnAround(Behaviour):
     def _reverse_free(self, p: Perception, side: int) -> float:
         """[m] the reversing turn runs before the body's sides sweep into a critical field
         (counter-phase steering swings the front out as the rear turns in)."""
-        k = np.array([-side * self.max_curvature])
-        return float(swept_side_clearance(p.points(True, self.vehicle), k, np.zeros(1), self.body,
-                                          self.narrow, self.vehicle.front_x, self.START_FREE,
-                                          reverse=True)[0])  # fmt: skip
+        return float(self.reverse_sweep(p, [-side * self.max_curvature], self.START_FREE)[0])
 
     def observe(self, p: Perception) -> None:
         """Starts and ends the turn (once per cycle, before ``evaluate``)."""
